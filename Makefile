@@ -1,0 +1,18 @@
+# The two commands a newcomer runs (see README): `make play` and `make test`.
+# Both install the missing system packages first (scripts/install-deps.sh), then build.
+
+LEVEL ?= levels/01_water_cave.ron
+
+.PHONY: play test deps build
+
+deps:
+	@bash scripts/install-deps.sh
+
+build: deps
+	cargo build --release --locked
+
+play: build
+	cargo run --release --locked -- play $(LEVEL)
+
+test: deps
+	cargo test --locked --all-targets

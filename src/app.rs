@@ -1,0 +1,206 @@
+//! The window: a winit `ApplicationHandler` that runs the game at a fixed 60 Hz and renders at
+//! whatever rate the display allows, interpolating between the last two ticks.
+
+use std::fmt;
+use std::sync::Arc;
+use std::time::Instant;
+
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::PhysicalKey;
+use winit::window::{Window, WindowId};
+
+use crate::game::{Game, SHIP_RADIUS, TICK_DT};
+use crate::input::{Gamepads, KeyboardState, merge};
+use crate::level::Level;
+use crate::render::{Gpu, PreviewFrame, PreviewPass, RenderError};
+
+/// Never simulate more than this many ticks per rendered frame: after a stall the game slows
+/// down instead of freezing in a catch-up spiral.
+const MAX_TICKS_PER_FRAME: u32 = 5;
+
+pub struct PlayOptions {
+    pub level: Level,
+    /// Exit after this many rendered frames (smoke tests); `None` runs until closed.
+    pub max_frames: Option<u64>,
+}
+
+#[derive(Debug)]
+pub enum AppError {
+    NoDisplay(String),
+    Render(RenderError),
+    Window(String),
+}
+
+impl fmt::Display for AppError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AppError::NoDisplay(e) => {
+                write!(f, "no display found ({e}); run without a window with `magmaflow play --headless`")
+            }
+            AppError::Render(e) => write!(f, "{e}"),
+            AppError::Window(e) => write!(f, "window error: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for AppError {}
+
+struct Surface {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    gpu: Gpu,
+    preview: PreviewPass,
+}
+
+struct App {
+    opts: PlayOptions,
+    game: Game,
+    surface: Option<Surface>,
+    keyboard: KeyboardState,
+    pads: Gamepads,
+    last: Option<Instant>,
+    accumulator: f32,
+    frames: u64,
+    error: Option<AppError>,
+}
+
+/// Opens the window and plays until it is closed (or `max_frames` have been shown).
+pub fn run(opts: PlayOptions) -> Result<(), AppError> {
+    let event_loop = EventLoop::new().map_err(|e| AppError::NoDisplay(e.to_string()))?;
+    event_loop.set_control_flow(ControlFlow::Poll);
+    let game = Game::new(&opts.level);
+    let mut app = App {
+        opts,
+        game,
+        surface: None,
+        keyboard: KeyboardState::default(),
+        pads: Gamepads::new(),
+        last: None,
+        accumulator: 0.0,
+        frames: 0,
+        error: None,
+    };
+    event_loop.run_app(&mut app).map_err(|e| AppError::Window(e.to_string()))?;
+    match app.error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+impl App {
+    fn open_window(&mut self, event_loop: &ActiveEventLoop) -> Result<Surface, AppError> {
+        let attrs = Window::default_attributes()
+            .with_title(format!("magmaflow - {}", self.opts.level.file.name))
+            .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 720.0));
+        let window = Arc::new(event_loop.create_window(attrs).map_err(|e| AppError::Window(e.to_string()))?);
+        let instance = Gpu::instance();
+        let surface = instance
+            .create_surface(window.clone())
+            .map_err(|e| AppError::Render(RenderError::Surface(e.to_string())))?;
+        let gpu = Gpu::new(instance, Some(&surface)).map_err(AppError::Render)?;
+        let size = window.inner_size();
+        let config =
+            surface.get_default_config(&gpu.adapter, size.width.max(1), size.height.max(1)).ok_or_else(
+                || AppError::Render(RenderError::Surface("adapter cannot present to this window".into())),
+            )?;
+        surface.configure(&gpu.device, &config);
+        let preview = PreviewPass::new(&gpu.device, &gpu.queue, config.format, &self.opts.level.walls);
+        Ok(Surface { window, surface, config, gpu, preview })
+    }
+
+    fn fail(&mut self, event_loop: &ActiveEventLoop, e: AppError) {
+        self.error = Some(e);
+        event_loop.exit();
+    }
+
+    /// Runs the ticks that real time owes, then returns the interpolation factor.
+    fn advance(&mut self) -> f32 {
+        let now = Instant::now();
+        let elapsed = self.last.map_or(0.0, |t| (now - t).as_secs_f32());
+        self.last = Some(now);
+        self.accumulator = (self.accumulator + elapsed).min(TICK_DT * MAX_TICKS_PER_FRAME as f32);
+        self.pads.poll();
+        while self.accumulator >= TICK_DT {
+            let input = merge(self.pads.frame(), self.keyboard.frame());
+            self.game.step(input);
+            self.accumulator -= TICK_DT;
+        }
+        if self.game.paused() { 1.0 } else { self.accumulator / TICK_DT }
+    }
+
+    fn redraw(&mut self, event_loop: &ActiveEventLoop) {
+        let alpha = self.advance();
+        let ship = self.game.ship();
+        let Some(s) = self.surface.as_mut() else { return };
+        let texture = match s.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                s.surface.configure(&s.gpu.device, &s.config);
+                return;
+            }
+            _ => return,
+        };
+        let view = texture.texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let frame = PreviewFrame {
+            ship_pos: ship.map_or(glam::Vec2::splat(-100.0), |v| v.prev_pos.lerp(v.pos, alpha)),
+            ship_angle: ship.map_or(0.0, |v| v.angle),
+            ship_radius: SHIP_RADIUS,
+        };
+        let mut encoder =
+            s.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        s.preview.draw(&s.gpu.queue, &mut encoder, &view, (s.config.width, s.config.height), frame);
+        s.gpu.queue.submit([encoder.finish()]);
+        s.window.pre_present_notify();
+        s.gpu.queue.present(texture);
+        self.frames += 1;
+        if self.opts.max_frames.is_some_and(|n| self.frames >= n) {
+            log::info!("shown {} frames, {} ticks; exiting", self.frames, self.game.tick());
+            event_loop.exit();
+        }
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.surface.is_some() {
+            return;
+        }
+        match self.open_window(event_loop) {
+            Ok(s) => self.surface = Some(s),
+            Err(e) => self.fail(event_loop, e),
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                if let Some(s) = self.surface.as_mut() {
+                    s.config.width = size.width.max(1);
+                    s.config.height = size.height.max(1);
+                    s.surface.configure(&s.gpu.device, &s.config);
+                }
+            }
+            WindowEvent::KeyboardInput { event, .. } => {
+                if let PhysicalKey::Code(code) = event.physical_key {
+                    match event.state {
+                        ElementState::Pressed if !event.repeat => self.keyboard.key_down(code),
+                        ElementState::Pressed => {}
+                        ElementState::Released => self.keyboard.key_up(code),
+                    }
+                }
+            }
+            WindowEvent::RedrawRequested => self.redraw(event_loop),
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+        if let Some(s) = self.surface.as_ref() {
+            s.window.request_redraw();
+        }
+    }
+}

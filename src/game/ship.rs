@@ -1,0 +1,68 @@
+//! The player's ship: stick input becomes thrust; the ship flies with light gravity and drag and
+//! slides along walls. Its collisions with particles come from its interactors, not from here.
+
+use bevy_ecs::prelude::*;
+use glam::Vec2;
+
+use super::resources::{TICK_DT, TickInput, Walls};
+
+/// Thrust at full stick deflection, px/s².
+pub const THRUST: f32 = 900.0;
+/// The cave pulls the ship down gently so letting go of the stick means sinking.
+pub const GRAVITY: f32 = 120.0;
+/// Linear drag per second: terminal speed at full thrust is about THRUST / DRAG.
+pub const DRAG: f32 = 2.2;
+pub const MAX_SPEED: f32 = 480.0;
+pub const SHIP_RADIUS: f32 = 9.0;
+/// Fraction of the into-wall speed kept after a bump (the rest is absorbed).
+const WALL_BOUNCE: f32 = 0.2;
+
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct Ship {
+    /// Where the nose points, radians, 0 = +x; turns toward the aim (or flight) direction.
+    pub angle: f32,
+    /// Desired acceleration for this tick, from input.
+    pub intent: Vec2,
+}
+
+/// Position with its previous value, so rendering can interpolate between ticks.
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct Body {
+    pub pos: Vec2,
+    pub prev_pos: Vec2,
+    pub vel: Vec2,
+}
+
+/// Input set: the stick sets the intent; the aim stick (or the flight direction) turns the nose.
+pub fn ship_intent(input: Res<TickInput>, mut ships: Query<(&mut Ship, &Body)>) {
+    let frame = input.0;
+    for (mut ship, body) in &mut ships {
+        ship.intent = frame.move_vec() * THRUST;
+        let look = if frame.aim_vec() != Vec2::ZERO { frame.aim_vec() } else { body.vel };
+        if look.length_squared() > 1e-3 {
+            ship.angle = libm::atan2f(look.y, look.x);
+        }
+    }
+}
+
+/// Prepare set: semi-implicit Euler at the fixed tick, then slide along walls.
+pub fn ship_motion(walls: Res<Walls>, mut ships: Query<(&Ship, &mut Body)>) {
+    for (ship, mut body) in &mut ships {
+        body.prev_pos = body.pos;
+        let accel = ship.intent + Vec2::new(0.0, GRAVITY) - body.vel * DRAG;
+        body.vel = (body.vel + accel * TICK_DT).clamp_length_max(MAX_SPEED);
+        // Sub-steps keep each move under the ship's radius so it cannot pass through thin rock.
+        let travel = body.vel * TICK_DT;
+        let steps = (travel.length() / (SHIP_RADIUS * 0.5)).ceil().max(1.0) as u32;
+        for _ in 0..steps {
+            body.pos += travel / steps as f32;
+            if let Some((normal, depth)) = walls.push_out(body.pos, SHIP_RADIUS) {
+                body.pos += normal * depth;
+                let into = body.vel.dot(normal);
+                if into < 0.0 {
+                    body.vel -= normal * into * (1.0 + WALL_BOUNCE);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,76 @@
+//! Level files (RON): the schema, validation with `file:line:col: field.path: reason` errors,
+//! and rasterising vector walls into the wall bitmap. A level knows nothing of the game.
+
+mod error;
+mod locate;
+mod raster;
+mod schema;
+mod validate;
+
+use std::path::Path;
+
+pub use error::{LevelError, LevelErrors};
+pub use locate::{Locations, TextPos, locate};
+pub use raster::{fill_polygon, lattice_points, rasterise_walls};
+pub use schema::{Base, Emitter, LEVEL_VERSION, LevelFile, Pool, Shape, WallShape};
+
+use crate::field::WallMap;
+use error::Problems;
+
+/// A level that passed validation, with its wall bitmap.
+#[derive(Clone, Debug)]
+pub struct Level {
+    pub file: LevelFile,
+    pub walls: WallMap,
+    /// xxh3 of the file's bytes: replays name the exact level they were recorded on.
+    pub content_hash: u64,
+    /// Where it came from, for messages.
+    pub source: String,
+}
+
+impl Level {
+    /// Parses and validates `text`; `source` names it in errors, `materials` are the known
+    /// material names.
+    pub fn parse(text: &str, source: &str, materials: &[String]) -> Result<Level, LevelErrors> {
+        let locations = locate(text);
+        let mut problems = Problems::new(source, &locations);
+        let file: LevelFile = match ron::Options::default().from_str(text) {
+            Ok(file) => file,
+            Err(e) => {
+                let pos = TextPos { line: e.span.start.line.max(1), col: e.span.start.col.max(1) };
+                problems.push_at(pos, e.code.to_string());
+                return Err(problems.fail());
+            }
+        };
+        validate::validate(&file, materials, &mut problems);
+        if !problems.is_empty() {
+            return Err(problems.fail());
+        }
+        let walls = match rasterise_walls(&file) {
+            Ok(walls) => walls,
+            Err(e) => {
+                problems.push("size", e.to_string());
+                return Err(problems.fail());
+            }
+        };
+        validate::check_ship_start(&file, &walls, &mut problems);
+        problems.into_result()?;
+        let content_hash = xxhash_rust::xxh3::xxh3_64(text.as_bytes());
+        Ok(Level { file, walls, content_hash, source: source.to_string() })
+    }
+
+    /// Reads and parses a level file.
+    pub fn load(path: &Path, materials: &[String]) -> Result<Level, LevelErrors> {
+        let source = path.display().to_string();
+        match std::fs::read_to_string(path) {
+            Ok(text) => Level::parse(&text, &source, materials),
+            Err(e) => Err(LevelErrors(vec![LevelError {
+                file: source,
+                line: 1,
+                col: 1,
+                path: String::new(),
+                reason: format!("cannot read: {e}"),
+            }])),
+        }
+    }
+}

@@ -1,0 +1,101 @@
+//! The level file format (RON), as serde reads it. Validation lives in `validate.rs`; this file
+//! is only the shape, so the format reads in one place.
+//!
+//! ```ron
+//! (
+//!     version: 1,
+//!     name: "Water cave",
+//!     size: (1280, 720),
+//!     base: Solid,                       // start from rock and carve the cave out of it
+//!     walls: [
+//!         Carve(points: [(40, 40), (1240, 40), (1240, 680), (40, 680)]),
+//!         Solid(points: [(600, 300), (700, 300), (650, 420)]),
+//!     ],
+//!     ship_start: (200, 150),
+//!     pools: [(material: "water", shape: Rect(min: (800, 500), max: (1200, 670)), spacing: 4.0)],
+//!     emitters: [(material: "magma", pos: (100, 60), velocity: (30, 0), rate: 20.0)],
+//! )
+//! ```
+
+use serde::Deserialize;
+
+/// The level format version this build reads.
+pub const LEVEL_VERSION: u32 = 1;
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LevelFile {
+    pub version: u32,
+    pub name: String,
+    /// Map size in pixels (world units).
+    pub size: (u32, u32),
+    /// What the map is before the wall shapes are applied.
+    #[serde(default)]
+    pub base: Base,
+    /// Applied in order: later shapes paint over earlier ones.
+    pub walls: Vec<WallShape>,
+    pub ship_start: (f32, f32),
+    #[serde(default)]
+    pub pools: Vec<Pool>,
+    #[serde(default)]
+    pub emitters: Vec<Emitter>,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+pub enum Base {
+    /// Solid rock everywhere; caves are carved out.
+    #[default]
+    Solid,
+    /// Open space everywhere; walls are added.
+    Open,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum WallShape {
+    /// A polygon filled with wall.
+    Solid { points: Vec<(f32, f32)> },
+    /// A polygon cleared to open space.
+    Carve { points: Vec<(f32, f32)> },
+}
+
+impl WallShape {
+    pub fn points(&self) -> &[(f32, f32)] {
+        match self {
+            WallShape::Solid { points } | WallShape::Carve { points } => points,
+        }
+    }
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Shape {
+    Rect { min: (f32, f32), max: (f32, f32) },
+    Polygon { points: Vec<(f32, f32)> },
+}
+
+/// A region filled with particles of one material on a square lattice.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pool {
+    pub material: String,
+    pub shape: Shape,
+    /// Lattice spacing in pixels.
+    pub spacing: f32,
+}
+
+/// A point that spawns particles at a steady rate.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Emitter {
+    pub material: String,
+    pub pos: (f32, f32),
+    /// Initial velocity in pixels per second.
+    pub velocity: (f32, f32),
+    /// Particles per second.
+    pub rate: f32,
+    #[serde(default)]
+    pub start_tick: u32,
+    #[serde(default)]
+    pub stop_tick: Option<u32>,
+}

@@ -1,0 +1,121 @@
+//! Semantic checks on a parsed level: every number finite, every position inside the map, every
+//! material known, shapes that can be rasterised. All problems are collected, not just the
+//! first, so a designer fixes a file in one pass.
+
+use super::error::Problems;
+use super::schema::{LEVEL_VERSION, LevelFile, Shape};
+
+/// Smallest and largest map side accepted (the wall field refuses anything larger).
+pub const MIN_SIDE: u32 = 16;
+pub const MAX_SIDE: u32 = crate::field::MAX_SIDE;
+/// Pools finer than this would put several particles in one pixel.
+pub const MIN_SPACING: f32 = 1.0;
+/// An emitter faster than this would flood any level within a second.
+pub const MAX_EMITTER_RATE: f32 = 10_000.0;
+
+/// Checks `level`; `materials` are the names the material table knows.
+pub fn validate(level: &LevelFile, materials: &[String], problems: &mut Problems) {
+    if level.version != LEVEL_VERSION {
+        problems.push(
+            "version",
+            format!("unsupported version {} (this build reads {LEVEL_VERSION})", level.version),
+        );
+    }
+    let (w, h) = level.size;
+    for (i, side) in [w, h].into_iter().enumerate() {
+        if !(MIN_SIDE..=MAX_SIDE).contains(&side) {
+            problems.push(&format!("size[{i}]"), format!("{side} is outside {MIN_SIDE}..={MAX_SIDE}"));
+        }
+    }
+    let map = (w as f32, h as f32);
+    for (i, shape) in level.walls.iter().enumerate() {
+        check_polygon(&format!("walls[{i}].points"), shape.points(), map, problems);
+    }
+    check_point("ship_start", level.ship_start, map, problems);
+    for (i, pool) in level.pools.iter().enumerate() {
+        let path = format!("pools[{i}]");
+        check_material(&format!("{path}.material"), &pool.material, materials, problems);
+        check_shape(&format!("{path}.shape"), &pool.shape, map, problems);
+        if !(pool.spacing.is_finite() && pool.spacing >= MIN_SPACING) {
+            problems.push(
+                &format!("{path}.spacing"),
+                format!("{} must be a number >= {MIN_SPACING}", pool.spacing),
+            );
+        }
+    }
+    for (i, emitter) in level.emitters.iter().enumerate() {
+        let path = format!("emitters[{i}]");
+        check_material(&format!("{path}.material"), &emitter.material, materials, problems);
+        check_point(&format!("{path}.pos"), emitter.pos, map, problems);
+        check_finite(&format!("{path}.velocity"), emitter.velocity, problems);
+        if !(emitter.rate.is_finite() && (0.0..=MAX_EMITTER_RATE).contains(&emitter.rate)) {
+            problems.push(
+                &format!("{path}.rate"),
+                format!("{} must be within 0..={MAX_EMITTER_RATE} particles per second", emitter.rate),
+            );
+        }
+        if emitter.stop_tick.is_some_and(|stop| stop < emitter.start_tick) {
+            problems.push(&format!("{path}.stop_tick"), "stop_tick is before start_tick".to_string());
+        }
+    }
+}
+
+fn check_material(path: &str, name: &str, materials: &[String], problems: &mut Problems) {
+    if !materials.iter().any(|m| m == name) {
+        problems.push(path, format!("unknown material {name:?} (known: {})", materials.join(", ")));
+    }
+}
+
+fn check_shape(path: &str, shape: &Shape, map: (f32, f32), problems: &mut Problems) {
+    match shape {
+        Shape::Rect { min, max } => {
+            let ok_min = check_point(&format!("{path}.min"), *min, map, problems);
+            let ok_max = check_point(&format!("{path}.max"), *max, map, problems);
+            if ok_min && ok_max && !(min.0 < max.0 && min.1 < max.1) {
+                problems
+                    .push(&format!("{path}.max"), "max must be greater than min on both axes".to_string());
+            }
+        }
+        Shape::Polygon { points } => check_polygon(&format!("{path}.points"), points, map, problems),
+    }
+}
+
+fn check_polygon(path: &str, points: &[(f32, f32)], map: (f32, f32), problems: &mut Problems) {
+    if points.len() < 3 {
+        problems.push(path, format!("a polygon needs at least 3 points, found {}", points.len()));
+    }
+    for (i, p) in points.iter().enumerate() {
+        check_point(&format!("{path}[{i}]"), *p, map, problems);
+    }
+}
+
+/// A point must be finite and inside the map (edges included). Returns whether it was.
+fn check_point(path: &str, p: (f32, f32), map: (f32, f32), problems: &mut Problems) -> bool {
+    if !check_finite(path, p, problems) {
+        return false;
+    }
+    let inside = (0.0..=map.0).contains(&p.0) && (0.0..=map.1).contains(&p.1);
+    if !inside {
+        problems.push(path, format!("({}, {}) is outside the map 0..{} x 0..{}", p.0, p.1, map.0, map.1));
+    }
+    inside
+}
+
+fn check_finite(path: &str, p: (f32, f32), problems: &mut Problems) -> bool {
+    let mut ok = true;
+    for (i, v) in [p.0, p.1].into_iter().enumerate() {
+        if !v.is_finite() {
+            problems.push(&format!("{path}[{i}]"), format!("{v} is not a finite number"));
+            ok = false;
+        }
+    }
+    ok
+}
+
+/// The ship must start in open space, or the first tick would push it through rock.
+pub fn check_ship_start(level: &LevelFile, walls: &crate::field::WallMap, problems: &mut Problems) {
+    let (x, y) = level.ship_start;
+    if walls.is_wall(x as u32, y as u32) {
+        problems.push("ship_start", format!("({x}, {y}) is inside a wall"));
+    }
+}

@@ -1,0 +1,12 @@
+//! magmaflow: a 2D cave-rescue shooter whose world is particles, after the GDC 2010 talk on
+//! PixelJunk Shooter's fluid and particle physics.
+//!
+//! Dependencies point one way: `app`/`main` → `game`, `render`, `input`, `audio` → `sim`,
+//! `field`, `level`; `field` imports nothing of the project.
+
+pub mod app;
+pub mod field;
+pub mod game;
+pub mod input;
+pub mod level;
+pub mod render;

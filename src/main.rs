@@ -1,0 +1,172 @@
+//! The `magmaflow` command line: play (windowed or headless), replay, render-frame, bench,
+//! edit and check-level.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use magmaflow::game::Game;
+use magmaflow::input::InputFrame;
+use magmaflow::level::Level;
+
+/// The level `play` opens when none is named.
+const DEFAULT_LEVEL: &str = "levels/01_water_cave.ron";
+
+#[derive(Parser)]
+#[command(name = "magmaflow", version, about = "A cave-rescue shooter whose world is particles")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Play a level in a window (gamepad or keyboard), or headless for a number of ticks.
+    Play {
+        /// Level file (RON).
+        #[arg(default_value = DEFAULT_LEVEL)]
+        level: PathBuf,
+        /// Run without a window or GPU and print a summary.
+        #[arg(long)]
+        headless: bool,
+        /// Ticks to run headless (60 per second).
+        #[arg(long, default_value_t = 600)]
+        ticks: u64,
+        /// Headless: print the final state as one JSON object.
+        #[arg(long)]
+        stats_json: bool,
+        /// Windowed: exit after this many frames (for smoke tests).
+        #[arg(long)]
+        frames: Option<u64>,
+    },
+    /// Replay recorded inputs headless and verify checkpoint hashes.
+    Replay {
+        file: PathBuf,
+        #[arg(long)]
+        verify: bool,
+    },
+    /// Step a level headless and render one frame to a PNG.
+    RenderFrame {
+        level: PathBuf,
+        #[arg(long, default_value_t = 60)]
+        ticks: u64,
+        #[arg(long)]
+        out: PathBuf,
+        #[arg(long, default_value = "1280x720")]
+        size: String,
+    },
+    /// Run the named benchmark scenes (sim, field, render).
+    Bench {
+        what: String,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Open the stage editor.
+    Edit { level: Option<PathBuf> },
+    /// Validate a level file; prints `file:line:col: field.path: reason` and exits 2 when bad.
+    CheckLevel { file: PathBuf },
+}
+
+fn main() -> ExitCode {
+    init_logging();
+    match Cli::parse().command {
+        Command::Play { level, headless, ticks, stats_json, frames } => {
+            let Some(level) = load_level(&level) else { return ExitCode::from(2) };
+            if headless { play_headless(&level, ticks, stats_json) } else { play_window(level, frames) }
+        }
+        Command::CheckLevel { file } => match load_level(&file) {
+            Some(level) => {
+                println!(
+                    "{}: ok ({}, {}x{})",
+                    file.display(),
+                    level.file.name,
+                    level.file.size.0,
+                    level.file.size.1
+                );
+                ExitCode::SUCCESS
+            }
+            None => ExitCode::from(2),
+        },
+        Command::Replay { .. } => not_yet("replay"),
+        Command::RenderFrame { .. } => not_yet("render-frame"),
+        Command::Bench { .. } => not_yet("bench"),
+        Command::Edit { .. } => not_yet("edit"),
+    }
+}
+
+fn not_yet(what: &str) -> ExitCode {
+    eprintln!("magmaflow {what}: not implemented yet");
+    ExitCode::from(2)
+}
+
+fn init_logging() {
+    struct Stderr;
+    impl log::Log for Stderr {
+        fn enabled(&self, m: &log::Metadata) -> bool {
+            m.level() <= log::Level::Info && m.target().starts_with("magmaflow")
+        }
+        fn log(&self, r: &log::Record) {
+            if self.enabled(r.metadata()) {
+                eprintln!("[{}] {}", r.level(), r.args());
+            }
+        }
+        fn flush(&self) {}
+    }
+    static LOGGER: Stderr = Stderr;
+    if log::set_logger(&LOGGER).is_ok() {
+        log::set_max_level(log::LevelFilter::Info);
+    }
+}
+
+/// The material names levels may use.
+fn material_names() -> Vec<String> {
+    ["water", "magma", "rock", "ice", "magnetic", "toxic_gas", "steam", "explosive"]
+        .into_iter()
+        .map(String::from)
+        .collect()
+}
+
+/// Loads and validates a level, printing every problem; `None` when it is bad.
+fn load_level(path: &Path) -> Option<Level> {
+    match Level::load(path, &material_names()) {
+        Ok(level) => Some(level),
+        Err(errors) => {
+            eprintln!("{errors}");
+            None
+        }
+    }
+}
+
+fn play_headless(level: &Level, ticks: u64, stats_json: bool) -> ExitCode {
+    let mut game = Game::new(level);
+    for _ in 0..ticks {
+        game.step(InputFrame::NEUTRAL);
+    }
+    let stats = game.stats();
+    if stats_json {
+        match serde_json::to_string(&stats) {
+            Ok(json) => println!("{json}"),
+            Err(e) => {
+                eprintln!("cannot encode stats: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    } else {
+        println!(
+            "{}: {} ticks, state hash {}, {} particles, {} non-finite values",
+            level.source, stats.tick, stats.state_hash, stats.particles.total, stats.nonfinite
+        );
+    }
+    ExitCode::SUCCESS
+}
+
+fn play_window(level: Level, frames: Option<u64>) -> ExitCode {
+    match magmaflow::app::run(magmaflow::app::PlayOptions { level, max_frames: frames }) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("magmaflow play: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

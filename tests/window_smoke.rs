@@ -1,0 +1,35 @@
+//! Starts the real window loop under Xvfb for a few frames: window, surface, fixed-tick loop and
+//! a clean exit. Without Xvfb it skips with a message, except under CI=true where it fails.
+
+use std::process::Command;
+
+fn have(cmd: &str) -> bool {
+    Command::new("sh").args(["-c", &format!("command -v {cmd}")]).output().is_ok_and(|o| o.status.success())
+}
+
+#[test]
+fn play_opens_a_window_renders_frames_and_exits_cleanly() {
+    if !have("xvfb-run") {
+        let msg = "xvfb-run not found: install xvfb (make test does) to run the window smoke test";
+        assert!(std::env::var("CI").as_deref() != Ok("true"), "{msg}");
+        eprintln!("skipped: {msg}");
+        return;
+    }
+    let out = Command::new("xvfb-run")
+        .args([
+            "-a",
+            "-s",
+            "-screen 0 1280x720x24",
+            env!("CARGO_BIN_EXE_magmaflow"),
+            "play",
+            "--frames",
+            "30",
+        ])
+        .arg("levels/02_magma_cave.ron")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("xvfb-run starts");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "play exited with {:?}:\n{err}", out.status);
+    assert!(err.contains("shown 30 frames"), "the loop did not report its frames:\n{err}");
+}
