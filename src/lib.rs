@@ -5,6 +5,7 @@
 //! `field`, `level`; `field` imports nothing of the project.
 
 pub mod app;
+pub mod audio;
 pub mod field;
 pub mod game;
 pub mod input;

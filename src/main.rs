@@ -6,9 +6,11 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+use magmaflow::app::SceneBuilder;
 use magmaflow::game::Game;
 use magmaflow::input::InputFrame;
 use magmaflow::level::Level;
+use magmaflow::render::{Renderer, write_png};
 
 /// The level `play` opens when none is named.
 const DEFAULT_LEVEL: &str = "levels/01_water_cave.ron";
@@ -56,16 +58,25 @@ enum Command {
         #[arg(long, default_value = "1280x720")]
         size: String,
     },
-    /// Run the named benchmark scenes (sim, field, render).
+    /// Run the named benchmark scenes and print speed against error (reported, never asserted).
     Bench {
-        what: String,
+        what: BenchTarget,
+        /// Print one JSON array of row objects instead of the tables.
         #[arg(long)]
         json: bool,
+        /// Frames (render) to time per scene after a warm-up.
+        #[arg(long, default_value_t = 10)]
+        frames: u32,
     },
     /// Open the stage editor.
     Edit { level: Option<PathBuf> },
     /// Validate a level file; prints `file:line:col: field.path: reason` and exits 2 when bad.
     CheckLevel { file: PathBuf },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum BenchTarget {
+    Render,
 }
 
 fn main() -> ExitCode {
@@ -89,8 +100,11 @@ fn main() -> ExitCode {
             None => ExitCode::from(2),
         },
         Command::Replay { .. } => not_yet("replay"),
-        Command::RenderFrame { .. } => not_yet("render-frame"),
-        Command::Bench { .. } => not_yet("bench"),
+        Command::RenderFrame { level, ticks, out, size } => {
+            let Some(level) = load_level(&level) else { return ExitCode::from(2) };
+            render_frame(&level, ticks, &out, &size)
+        }
+        Command::Bench { what, json, frames } => bench(what, json, frames),
         Command::Edit { .. } => not_yet("edit"),
     }
 }
@@ -159,6 +173,85 @@ fn play_headless(level: &Level, ticks: u64, stats_json: bool) -> ExitCode {
         );
     }
     ExitCode::SUCCESS
+}
+
+/// Steps `level` headless for `ticks` ticks and writes one rendered frame to `out`.
+fn render_frame(level: &Level, ticks: u64, out: &Path, size: &str) -> ExitCode {
+    let Some(size) = parse_size(size) else {
+        eprintln!("magmaflow render-frame: --size {size:?} is not WIDTHxHEIGHT (for example 1280x720)");
+        return ExitCode::from(2);
+    };
+    let mut game = Game::new(level);
+    for _ in 0..ticks {
+        game.step(InputFrame::NEUTRAL);
+    }
+    let mut renderer = match Renderer::new_headless(size) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("magmaflow render-frame: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let mut scenes = SceneBuilder::default();
+    let rgba = renderer.render_to_rgba(&scenes.build(&mut game, 1.0));
+    match rgba.and_then(|rgba| write_png(out, size[0], size[1], &rgba)) {
+        Ok(()) => {
+            println!(
+                "{}: tick {} rendered to {} ({}x{})",
+                level.source,
+                game.tick(),
+                out.display(),
+                size[0],
+                size[1]
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("magmaflow render-frame: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn bench(what: BenchTarget, json: bool, frames: u32) -> ExitCode {
+    let printed = match what {
+        BenchTarget::Render => magmaflow::render::bench::run(frames, &magmaflow::render::bench::SIZES)
+            .map_err(|e| e.to_string())
+            .and_then(|rows| {
+                let head = rows
+                    .first()
+                    .map(|r| format!("adapter: {}, {frames} timed frames after one warm-up\n\n", r.adapter));
+                report(&rows, json, || head.unwrap_or_default() + &magmaflow::render::bench::markdown(&rows))
+            }),
+    };
+    match printed {
+        Ok(text) => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("magmaflow bench: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Rows as one JSON array, or the human table.
+fn report<T: serde::Serialize>(
+    rows: &[T],
+    json: bool,
+    table: impl FnOnce() -> String,
+) -> Result<String, String> {
+    if json {
+        serde_json::to_string_pretty(rows).map(|s| s + "\n").map_err(|e| e.to_string())
+    } else {
+        Ok(table())
+    }
+}
+
+fn parse_size(text: &str) -> Option<[u32; 2]> {
+    let (w, h) = text.split_once(['x', 'X'])?;
+    Some([w.trim().parse().ok()?, h.trim().parse().ok()?])
 }
 
 fn play_window(level: Level, frames: Option<u64>) -> ExitCode {

@@ -11,10 +11,14 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::PhysicalKey;
 use winit::window::{Window, WindowId};
 
-use crate::game::{Game, SHIP_RADIUS, TICK_DT};
+mod scene;
+
+pub use scene::SceneBuilder;
+
+use crate::game::{Game, TICK_DT};
 use crate::input::{Gamepads, KeyboardState, merge};
 use crate::level::Level;
-use crate::render::{Gpu, PreviewFrame, PreviewPass, RenderError};
+use crate::render::{Gpu, RenderError, Renderer};
 
 /// Never simulate more than this many ticks per rendered frame: after a stall the game slows
 /// down instead of freezing in a catch-up spiral.
@@ -51,14 +55,14 @@ struct Surface {
     window: Arc<Window>,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
-    gpu: Gpu,
-    preview: PreviewPass,
+    renderer: Renderer,
 }
 
 struct App {
     opts: PlayOptions,
     game: Game,
     surface: Option<Surface>,
+    scene: SceneBuilder,
     keyboard: KeyboardState,
     pads: Gamepads,
     last: Option<Instant>,
@@ -76,6 +80,7 @@ pub fn run(opts: PlayOptions) -> Result<(), AppError> {
         opts,
         game,
         surface: None,
+        scene: SceneBuilder::default(),
         keyboard: KeyboardState::default(),
         pads: Gamepads::new(),
         last: None,
@@ -99,16 +104,20 @@ impl App {
         let instance = Gpu::instance();
         let surface = instance
             .create_surface(window.clone())
-            .map_err(|e| AppError::Render(RenderError::Surface(e.to_string())))?;
-        let gpu = Gpu::new(instance, Some(&surface)).map_err(AppError::Render)?;
+            .map_err(|e| AppError::Render(RenderError::DeviceCreation(e.to_string())))?;
+        let (gpu, adapter) = Gpu::for_surface(&instance, &surface).map_err(AppError::Render)?;
         let size = window.inner_size();
-        let config =
-            surface.get_default_config(&gpu.adapter, size.width.max(1), size.height.max(1)).ok_or_else(
-                || AppError::Render(RenderError::Surface("adapter cannot present to this window".into())),
-            )?;
+        let mut config = surface
+            .get_default_config(&adapter, size.width.max(1), size.height.max(1))
+            .ok_or_else(|| AppError::Window("the graphics adapter cannot present to this window".into()))?;
+        // The render graph's goldens are made on a linear (non-sRGB) target; use the same here
+        // so the window shows exactly what `render-frame` writes.
+        config.format = config.format.remove_srgb_suffix();
         surface.configure(&gpu.device, &config);
-        let preview = PreviewPass::new(&gpu.device, &gpu.queue, config.format, &self.opts.level.walls);
-        Ok(Surface { window, surface, config, gpu, preview })
+        let renderer = Renderer::new_for_surface(gpu, config.format, [config.width, config.height])
+            .map_err(AppError::Render)?;
+        self.scene.walls_dirty();
+        Ok(Surface { window, surface, config, renderer })
     }
 
     fn fail(&mut self, event_loop: &ActiveEventLoop, e: AppError) {
@@ -133,28 +142,20 @@ impl App {
 
     fn redraw(&mut self, event_loop: &ActiveEventLoop) {
         let alpha = self.advance();
-        let ship = self.game.ship();
         let Some(s) = self.surface.as_mut() else { return };
         let texture = match s.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                s.surface.configure(&s.gpu.device, &s.config);
+                s.surface.configure(&s.renderer.gpu().device, &s.config);
                 return;
             }
             _ => return,
         };
         let view = texture.texture.create_view(&wgpu::TextureViewDescriptor::default());
-        let frame = PreviewFrame {
-            ship_pos: ship.map_or(glam::Vec2::splat(-100.0), |v| v.prev_pos.lerp(v.pos, alpha)),
-            ship_angle: ship.map_or(0.0, |v| v.angle),
-            ship_radius: SHIP_RADIUS,
-        };
-        let mut encoder =
-            s.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        s.preview.draw(&s.gpu.queue, &mut encoder, &view, (s.config.width, s.config.height), frame);
-        s.gpu.queue.submit([encoder.finish()]);
+        let frame = self.scene.build(&mut self.game, alpha);
+        s.renderer.render(&frame, &view);
         s.window.pre_present_notify();
-        s.gpu.queue.present(texture);
+        s.renderer.gpu().queue.present(texture);
         self.frames += 1;
         if self.opts.max_frames.is_some_and(|n| self.frames >= n) {
             log::info!("shown {} frames, {} ticks; exiting", self.frames, self.game.tick());
@@ -181,7 +182,10 @@ impl ApplicationHandler for App {
                 if let Some(s) = self.surface.as_mut() {
                     s.config.width = size.width.max(1);
                     s.config.height = size.height.max(1);
-                    s.surface.configure(&s.gpu.device, &s.config);
+                    s.surface.configure(&s.renderer.gpu().device, &s.config);
+                    if let Err(e) = s.renderer.resize([s.config.width, s.config.height]) {
+                        log::warn!("cannot resize the renderer: {e}");
+                    }
                 }
             }
             WindowEvent::KeyboardInput { event, .. } => {

@@ -1,0 +1,111 @@
+// sprites.wgsl -- procedural entity shapes (ship, missile, survivor, enemy) as signed distance
+// functions in the sprite's rotated local frame, anti-aliased with fwidth. Entities in the
+// PixelJunk Shooter talk's game are drawn over the fluid; ours need no textures.
+
+struct VOut {
+    @builtin(position) pos: vec4<f32>,
+    @location(0) local: vec2<f32>,
+    @location(1) @interpolate(flat) kind: u32,
+};
+
+const MARGIN: f32 = 1.35;
+
+@vertex
+fn vs_main(@builtin(vertex_index) corner: u32, @location(0) centre: vec2<f32>,
+           @location(1) angle_radius: vec2<f32>, @location(2) kind: u32) -> VOut {
+    let c = (vec2<f32>(f32(corner & 1u), f32(corner >> 1u)) * 2.0 - 1.0) * MARGIN;
+    let cs = vec2<f32>(cos(angle_radius.x), sin(angle_radius.x));
+    let r = vec2<f32>(c.x * cs.x - c.y * cs.y, c.x * cs.y + c.y * cs.x);
+    var o: VOut;
+    o.pos = vec4<f32>(world_to_ndc(centre + r * angle_radius.y), 0.0, 1.0);
+    o.local = c;
+    o.kind = kind;
+    return o;
+}
+
+fn sd_circle(p: vec2<f32>, r: f32) -> f32 {
+    return length(p) - r;
+}
+
+fn sd_segment(p: vec2<f32>, a: vec2<f32>, b: vec2<f32>, r: f32) -> f32 {
+    let pa = p - a;
+    let ba = b - a;
+    let h = clamp(dot(pa, ba) / dot(ba, ba), 0.0, 1.0);
+    return length(pa - ba * h) - r;
+}
+
+fn sd_box(p: vec2<f32>, half: vec2<f32>, r: f32) -> f32 {
+    let q = abs(p) - half + vec2<f32>(r);
+    return length(max(q, vec2<f32>(0.0))) + min(max(q.x, q.y), 0.0) - r;
+}
+
+// Triangle (Inigo Quilez's exact 2D triangle distance).
+fn sd_triangle(p: vec2<f32>, p0: vec2<f32>, p1: vec2<f32>, p2: vec2<f32>) -> f32 {
+    let e0 = p1 - p0;
+    let e1 = p2 - p1;
+    let e2 = p0 - p2;
+    let v0 = p - p0;
+    let v1 = p - p1;
+    let v2 = p - p2;
+    let pq0 = v0 - e0 * clamp(dot(v0, e0) / dot(e0, e0), 0.0, 1.0);
+    let pq1 = v1 - e1 * clamp(dot(v1, e1) / dot(e1, e1), 0.0, 1.0);
+    let pq2 = v2 - e2 * clamp(dot(v2, e2) / dot(e2, e2), 0.0, 1.0);
+    let s = sign(e0.x * e2.y - e0.y * e2.x);
+    let d = min(min(vec2<f32>(dot(pq0, pq0), s * (v0.x * e0.y - v0.y * e0.x)),
+                    vec2<f32>(dot(pq1, pq1), s * (v1.x * e1.y - v1.y * e1.x))),
+                vec2<f32>(dot(pq2, pq2), s * (v2.x * e2.y - v2.y * e2.x)));
+    return -sqrt(d.x) * sign(d.y);
+}
+
+fn coverage(d: f32) -> f32 {
+    return clamp(0.5 - d / max(fwidth(d), 1e-4), 0.0, 1.0);
+}
+
+// Paints shape `d` with `color` over `acc` (straight alpha).
+fn over(acc: vec4<f32>, color: vec3<f32>, a: f32) -> vec4<f32> {
+    let out_a = a + acc.a * (1.0 - a);
+    let rgb = (color * a + acc.rgb * acc.a * (1.0 - a)) / max(out_a, 1e-4);
+    return vec4<f32>(rgb, out_a);
+}
+
+@fragment
+fn fs_main(v: VOut) -> @location(0) vec4<f32> {
+    let p = v.local;
+    var acc = vec4<f32>(0.0);
+    switch v.kind {
+        case 0u: {
+            // Ship: arrowhead along +x with a notched tail and a glowing cockpit.
+            let hull = max(sd_triangle(p, vec2<f32>(1.0, 0.0), vec2<f32>(-0.8, 0.72), vec2<f32>(-0.8, -0.72)),
+                           -sd_circle(p - vec2<f32>(-1.05, 0.0), 0.45));
+            let glow = smoothstep(0.6, 0.0, hull) * 0.35;
+            acc = over(acc, vec3<f32>(0.3, 0.8, 1.0), glow);
+            acc = over(acc, vec3<f32>(0.82, 0.9, 0.95), coverage(hull));
+            acc = over(acc, vec3<f32>(1.0, 0.55, 0.1), coverage(sd_circle(p - vec2<f32>(0.05, 0.0), 0.2)));
+        }
+        case 1u: {
+            // Missile: capsule body, red tip, flame behind.
+            let flame = sd_segment(p, vec2<f32>(-1.2, 0.0), vec2<f32>(-0.6, 0.0), 0.12);
+            acc = over(acc, vec3<f32>(1.0, 0.7, 0.2), smoothstep(0.25, -0.05, flame));
+            acc = over(acc, vec3<f32>(0.85, 0.85, 0.8), coverage(sd_segment(p, vec2<f32>(-0.6, 0.0), vec2<f32>(0.6, 0.0), 0.2)));
+            acc = over(acc, vec3<f32>(0.9, 0.15, 0.1), coverage(sd_circle(p - vec2<f32>(0.65, 0.0), 0.2)));
+        }
+        case 2u: {
+            // Survivor: little person with a rescue halo.
+            let body = min(sd_circle(p - vec2<f32>(0.0, -0.55), 0.27), sd_box(p - vec2<f32>(0.0, 0.3), vec2<f32>(0.3, 0.5), 0.15));
+            acc = over(acc, vec3<f32>(1.0, 0.95, 0.4), smoothstep(0.5, 0.0, body) * 0.35);
+            acc = over(acc, vec3<f32>(0.35, 0.95, 0.45), coverage(body));
+        }
+        default: {
+            // Enemy: spiky red blob with one eye.
+            let a = atan2(p.y, p.x);
+            let spiky = length(p) - (0.72 + 0.2 * cos(a * 8.0));
+            acc = over(acc, vec3<f32>(0.85, 0.12, 0.2), coverage(spiky));
+            acc = over(acc, vec3<f32>(1.0, 1.0, 0.9), coverage(sd_circle(p - vec2<f32>(0.2, 0.0), 0.25)));
+            acc = over(acc, vec3<f32>(0.05, 0.0, 0.0), coverage(sd_circle(p - vec2<f32>(0.3, 0.0), 0.11)));
+        }
+    }
+    if (acc.a <= 0.002) {
+        discard;
+    }
+    return encode_output(acc);
+}

@@ -1,0 +1,188 @@
+//! Render-graph behaviour that needs a device but no golden image: pass selection by the
+//! level's materials (GDC 2010 PixelJunk Shooter talk, Episode 2: solid / liquid / gas buffers),
+//! the declared dataflow, the egui layer, size errors and the typed-sector vertex array.
+//! Without a GPU adapter the tests print a message and pass, unless `CI=true`.
+
+use magmaflow::render::passes;
+use magmaflow::render::synthetic::{self, Blob, ROCK, SyntheticScene, WATER};
+use magmaflow::render::{EguiLayer, Phase, RenderError, Renderer};
+
+fn renderer(size: [u32; 2]) -> Option<Renderer> {
+    match Renderer::new_headless(size) {
+        Ok(r) => Some(r),
+        Err(e) if std::env::var("CI").as_deref() == Ok("true") => {
+            panic!("CI=true but no adapter: {e}")
+        }
+        Err(e) => {
+            eprintln!("skipping render test: {e}");
+            None
+        }
+    }
+}
+
+#[test]
+fn only_the_passes_the_materials_need_run() {
+    let Some(r) = renderer([128, 96]) else { return };
+    let mut s = SyntheticScene::new(128, 96, 4, 1);
+    assert_eq!(r.active_passes(&s.frame()), ["walls", "present"]);
+    // Dry rock debris: solid buffer and blur only; nothing refracts, no lag, no flow.
+    s.add_blob(Blob::still([40.0, 60.0], [10.0, 8.0], Phase::Solid, ROCK));
+    assert_eq!(r.active_passes(&s.frame()), ["walls", "splat", "blur_solid", "composite", "present"]);
+    // Water: the liquid chain including refraction, still no gas blur.
+    s.add_blob(Blob::still([80.0, 60.0], [12.0, 10.0], Phase::Liquid, WATER));
+    let active = r.active_passes(&s.frame());
+    assert_eq!(
+        active,
+        [
+            "walls",
+            "splat",
+            "image_lag",
+            "blur_solid",
+            "blur_liquid",
+            "flow",
+            "refraction",
+            "composite",
+            "present"
+        ]
+    );
+    // The same water with a non-refracting palette entry drops refraction.
+    s.palette[usize::from(WATER)].refraction = 0.0;
+    assert!(!r.active_passes(&s.frame()).contains(&"refraction"));
+    assert_eq!(r.pass_names().len(), 14);
+}
+
+#[test]
+fn declared_dataflow_is_consistent() {
+    let Some(r) = renderer([64, 64]) else { return };
+    // Every read has an earlier writer or comes from the scene / last frame.
+    let gpu = r.gpu();
+    let shared = magmaflow::render::graph::Shared::new(&gpu.device, wgpu::TextureFormat::Rgba8Unorm);
+    let list = passes::standard_passes(&gpu.device, &shared);
+    assert_eq!(passes::validate(&list), Ok(()));
+    // Dropping the splat pass leaves the blur reading a texture nobody wrote.
+    let without_splat: Vec<_> = list.into_iter().filter(|p| p.name() != "splat").collect();
+    let err = passes::validate(&without_splat).expect_err("blur without splat");
+    assert!(err.contains("image_lag") && err.contains("liquid"), "{err}");
+}
+
+#[test]
+fn egui_layer_draws_over_the_scene() {
+    let Some(mut r) = renderer([200, 120]) else {
+        return;
+    };
+    let s = SyntheticScene::new(200, 120, 4, 2);
+    let plain = r.render_to_rgba(&s.frame()).expect("render");
+    let ctx = egui::Context::default();
+    let input = egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(200.0, 120.0))),
+        ..Default::default()
+    };
+    let menu = |ui: &mut egui::Ui| {
+        egui::Window::new("menu").fixed_pos((20.0, 20.0)).show(ui.ctx(), |ui| {
+            ui.label("magmaflow");
+        });
+    };
+    // egui lays windows out invisibly on their first frame; the second frame shows them.
+    let first = ctx.run_ui(input.clone(), menu);
+    let mut out = ctx.run_ui(input, menu);
+    let mut deltas = first.textures_delta;
+    deltas.append(std::mem::take(&mut out.textures_delta));
+    let primitives = ctx.tessellate(out.shapes, out.pixels_per_point);
+    let mut frame = s.frame();
+    frame.egui = Some(EguiLayer {
+        primitives: &primitives,
+        textures_delta: &deltas,
+        pixels_per_point: out.pixels_per_point,
+    });
+    assert!(r.active_passes(&frame).contains(&"egui"));
+    let ui = r.render_to_rgba(&frame).expect("render with egui");
+    let changed = plain.chunks_exact(4).zip(ui.chunks_exact(4)).filter(|(a, b)| a != b).count();
+    assert!(changed > 1000, "egui window covers {changed} pixels");
+    // The top-left corner (outside the window) is untouched.
+    assert_eq!(plain[..4 * 10], ui[..4 * 10]);
+    // egui 0.37 insists the app marks the deltas handled once the renderer applied them.
+    deltas.clear();
+}
+
+#[test]
+fn bad_sizes_are_errors_not_panics() {
+    let Some(mut r) = renderer([32, 32]) else {
+        return;
+    };
+    assert!(matches!(r.resize([0, 10]), Err(RenderError::BadSize { width: 0, .. })));
+    assert!(matches!(r.resize([1 << 20, 10]), Err(RenderError::BadSize { .. })));
+    assert!(matches!(
+        Renderer::new_headless([0, 0]),
+        Err(RenderError::BadSize { .. }) | Err(RenderError::NoAdapter(_))
+    ));
+    // Resizing works and the next frame has the new size.
+    r.resize([48, 20]).expect("resize");
+    let s = SyntheticScene::new(48, 20, 2, 3);
+    assert_eq!(r.render_to_rgba(&s.frame()).expect("render").len(), 48 * 20 * 4);
+}
+
+#[test]
+fn sectors_follow_the_particle_count() {
+    let Some(mut r) = renderer([160, 90]) else {
+        return;
+    };
+    let s = synthetic::cave([160, 90], 5000, 4);
+    r.render_to_rgba(&s.frame()).expect("render");
+    let per_phase: usize = [Phase::Solid, Phase::Liquid, Phase::Gas]
+        .iter()
+        .map(|&p| s.phase.iter().filter(|&&q| q == p).count().div_ceil(512))
+        .sum();
+    assert_eq!(r.stats().sectors, per_phase);
+}
+
+/// Renders `s` through `new_for_surface` into a texture of `format` and returns it as RGBA.
+fn through_surface(s: &SyntheticScene, format: wgpu::TextureFormat) -> Vec<u8> {
+    let gpu = magmaflow::render::Gpu::headless().expect("device");
+    let mut surface = Renderer::new_for_surface(gpu.clone(), format, [96, 64]).expect("surface renderer");
+    let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("fake surface"),
+        size: wgpu::Extent3d { width: 96, height: 64, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    surface.render(&s.frame(), &texture.create_view(&Default::default()));
+    assert!(matches!(surface.render_to_rgba(&s.frame()), Err(RenderError::NotHeadless)));
+    let bgra = surface.read_texture(&texture).expect("read back");
+    bgra.chunks_exact(4).flat_map(|p| [p[2], p[1], p[0], p[3]]).collect()
+}
+
+fn worst_difference(a: &[u8], b: &[u8]) -> u8 {
+    a.iter().zip(b).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(255)
+}
+
+#[test]
+fn window_surface_formats_look_like_the_headless_image() {
+    let Some(mut headless) = renderer([96, 64]) else {
+        return;
+    };
+    let mut s = synthetic::cave([96, 64], 1500, 5);
+    let fluid = headless.render_to_rgba(&s.frame()).expect("headless");
+    // Bgra8UnormSrgb: the picture is decoded before the hardware re-encodes, so it round-trips.
+    let srgb = through_surface(&s, wgpu::TextureFormat::Bgra8UnormSrgb);
+    assert!(worst_difference(&fluid, &srgb) <= 3, "sRGB surface: {}", worst_difference(&fluid, &srgb));
+    // Bgra8Unorm (what egui-wgpu prefers): the same bytes, channels swapped, sprites included.
+    // (On an sRGB target translucent sprite edges blend in linear light and differ slightly.)
+    s.sprites.push(magmaflow::render::Sprite {
+        pos: [48.0, 30.0],
+        angle: 0.0,
+        kind: magmaflow::render::SpriteKind::Ship,
+        radius: 8.0,
+    });
+    headless.reset_history();
+    let reference = headless.render_to_rgba(&s.frame()).expect("headless");
+    let unorm = through_surface(&s, wgpu::TextureFormat::Bgra8Unorm);
+    assert!(
+        worst_difference(&reference, &unorm) <= 1,
+        "Bgra8Unorm: {}",
+        worst_difference(&reference, &unorm)
+    );
+}
