@@ -11,3 +11,4 @@ pub mod game;
 pub mod input;
 pub mod level;
 pub mod render;
+pub mod sim;

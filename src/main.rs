@@ -11,6 +11,7 @@ use magmaflow::game::Game;
 use magmaflow::input::InputFrame;
 use magmaflow::level::Level;
 use magmaflow::render::{Renderer, write_png};
+use magmaflow::sim::MaterialTable;
 
 /// The level `play` opens when none is named.
 const DEFAULT_LEVEL: &str = "levels/01_water_cave.ron";
@@ -83,11 +84,15 @@ fn main() -> ExitCode {
     init_logging();
     match Cli::parse().command {
         Command::Play { level, headless, ticks, stats_json, frames } => {
-            let Some(level) = load_level(&level) else { return ExitCode::from(2) };
-            if headless { play_headless(&level, ticks, stats_json) } else { play_window(level, frames) }
+            let Some((level, table)) = load_level(&level) else { return ExitCode::from(2) };
+            if headless {
+                play_headless(&level, table, ticks, stats_json)
+            } else {
+                play_window(level, table, frames)
+            }
         }
         Command::CheckLevel { file } => match load_level(&file) {
-            Some(level) => {
+            Some((level, _)) => {
                 println!(
                     "{}: ok ({}, {}x{})",
                     file.display(),
@@ -101,8 +106,8 @@ fn main() -> ExitCode {
         },
         Command::Replay { .. } => not_yet("replay"),
         Command::RenderFrame { level, ticks, out, size } => {
-            let Some(level) = load_level(&level) else { return ExitCode::from(2) };
-            render_frame(&level, ticks, &out, &size)
+            let Some((level, table)) = load_level(&level) else { return ExitCode::from(2) };
+            render_frame(&level, table, ticks, &out, &size)
         }
         Command::Bench { what, json, frames } => bench(what, json, frames),
         Command::Edit { .. } => not_yet("edit"),
@@ -133,18 +138,24 @@ fn init_logging() {
     }
 }
 
-/// The material names levels may use.
-fn material_names() -> Vec<String> {
-    ["water", "magma", "rock", "ice", "magnetic", "toxic_gas", "steam", "explosive"]
-        .into_iter()
-        .map(String::from)
-        .collect()
+/// The shipped material table (`assets/materials.ron`, compiled in and validated by a test).
+fn materials() -> Option<MaterialTable> {
+    match MaterialTable::shipped() {
+        Ok(table) => Some(table),
+        Err(e) => {
+            eprintln!("{e}");
+            None
+        }
+    }
 }
 
-/// Loads and validates a level, printing every problem; `None` when it is bad.
-fn load_level(path: &Path) -> Option<Level> {
-    match Level::load(path, &material_names()) {
-        Ok(level) => Some(level),
+/// Loads and validates a level against the material table, printing every problem; `None`
+/// when it is bad.
+fn load_level(path: &Path) -> Option<(Level, MaterialTable)> {
+    let table = materials()?;
+    let names: Vec<String> = table.iter().map(|(_, m)| m.name.clone()).collect();
+    match Level::load(path, &names) {
+        Ok(level) => Some((level, table)),
         Err(errors) => {
             eprintln!("{errors}");
             None
@@ -152,8 +163,8 @@ fn load_level(path: &Path) -> Option<Level> {
     }
 }
 
-fn play_headless(level: &Level, ticks: u64, stats_json: bool) -> ExitCode {
-    let mut game = Game::new(level);
+fn play_headless(level: &Level, table: MaterialTable, ticks: u64, stats_json: bool) -> ExitCode {
+    let mut game = Game::new(level, table);
     for _ in 0..ticks {
         game.step(InputFrame::NEUTRAL);
     }
@@ -176,12 +187,12 @@ fn play_headless(level: &Level, ticks: u64, stats_json: bool) -> ExitCode {
 }
 
 /// Steps `level` headless for `ticks` ticks and writes one rendered frame to `out`.
-fn render_frame(level: &Level, ticks: u64, out: &Path, size: &str) -> ExitCode {
+fn render_frame(level: &Level, table: MaterialTable, ticks: u64, out: &Path, size: &str) -> ExitCode {
     let Some(size) = parse_size(size) else {
         eprintln!("magmaflow render-frame: --size {size:?} is not WIDTHxHEIGHT (for example 1280x720)");
         return ExitCode::from(2);
     };
-    let mut game = Game::new(level);
+    let mut game = Game::new(level, table);
     for _ in 0..ticks {
         game.step(InputFrame::NEUTRAL);
     }
@@ -254,8 +265,8 @@ fn parse_size(text: &str) -> Option<[u32; 2]> {
     Some([w.trim().parse().ok()?, h.trim().parse().ok()?])
 }
 
-fn play_window(level: Level, frames: Option<u64>) -> ExitCode {
-    match magmaflow::app::run(magmaflow::app::PlayOptions { level, max_frames: frames }) {
+fn play_window(level: Level, materials: MaterialTable, frames: Option<u64>) -> ExitCode {
+    match magmaflow::app::run(magmaflow::app::PlayOptions { level, materials, max_frames: frames }) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("magmaflow play: {e}");

@@ -2,11 +2,8 @@
 
 mod common;
 
-use magmaflow::game::Game;
-
 fn run(level_name: &str, ticks: u64, phase: u64) -> (u64, Vec<u64>) {
-    let level = common::shipped_level(level_name);
-    let mut game = Game::new(&level);
+    let mut game = common::shipped_game(level_name);
     let mut checkpoints = Vec::new();
     for tick in 0..ticks {
         game.step(common::scripted_input(tick, phase));
@@ -36,8 +33,7 @@ fn a_different_input_gives_a_different_state_hash() {
 
 #[test]
 fn the_ship_flies_where_the_stick_points_and_stays_in_the_cave() {
-    let level = common::shipped_level("01_water_cave.ron");
-    let mut game = Game::new(&level);
+    let mut game = common::shipped_game("01_water_cave.ron");
     let start = game.ship().expect("the level spawns a ship").pos;
     let right = magmaflow::input::InputFrame { move_x: 127, ..Default::default() };
     for _ in 0..30 {
@@ -57,8 +53,7 @@ fn the_ship_flies_where_the_stick_points_and_stays_in_the_cave() {
 
 #[test]
 fn pause_freezes_the_state_until_pressed_again() {
-    let level = common::shipped_level("01_water_cave.ron");
-    let mut game = Game::new(&level);
+    let mut game = common::shipped_game("01_water_cave.ron");
     for t in 0..20 {
         game.step(common::scripted_input(t, 0));
     }

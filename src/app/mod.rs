@@ -19,6 +19,7 @@ use crate::game::{Game, TICK_DT};
 use crate::input::{Gamepads, KeyboardState, merge};
 use crate::level::Level;
 use crate::render::{Gpu, RenderError, Renderer};
+use crate::sim::MaterialTable;
 
 /// Never simulate more than this many ticks per rendered frame: after a stall the game slows
 /// down instead of freezing in a catch-up spiral.
@@ -26,6 +27,7 @@ const MAX_TICKS_PER_FRAME: u32 = 5;
 
 pub struct PlayOptions {
     pub level: Level,
+    pub materials: MaterialTable,
     /// Exit after this many rendered frames (smoke tests); `None` runs until closed.
     pub max_frames: Option<u64>,
 }
@@ -75,7 +77,7 @@ struct App {
 pub fn run(opts: PlayOptions) -> Result<(), AppError> {
     let event_loop = EventLoop::new().map_err(|e| AppError::NoDisplay(e.to_string()))?;
     event_loop.set_control_flow(ControlFlow::Poll);
-    let game = Game::new(&opts.level);
+    let game = Game::new(&opts.level, opts.materials.clone());
     let mut app = App {
         opts,
         game,

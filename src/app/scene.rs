@@ -3,7 +3,17 @@
 //! frame allocates nothing once the particle count has peaked.
 
 use crate::game::{Game, SHIP_RADIUS};
-use crate::render::{Camera, FrameScene, Hud, MaterialLook, Sprite, SpriteKind, WallImage};
+use crate::render::{
+    Camera, FoamEvent, FrameScene, Hud, MaterialLook, ParticleSlices, Phase, Sprite, SpriteKind, WallImage,
+};
+use crate::sim::{self, MaterialTable, ParticleWorld};
+
+/// Temperatures (°C) between which a particle's heat glow rises from none to full: magma
+/// (1200) glows, freshly formed rock (300) barely, cold rock not at all.
+const GLOW_FROM: f32 = 400.0;
+const GLOW_FULL: f32 = 1200.0;
+/// Foam strength (velocity change, px/s) drawn at full size.
+const FOAM_FULL: f32 = 400.0;
 
 #[derive(Default)]
 pub struct SceneBuilder {
@@ -11,6 +21,68 @@ pub struct SceneBuilder {
     walls_sent: bool,
     sprites: Vec<Sprite>,
     palette: Vec<MaterialLook>,
+    particles: ParticleBuffers,
+    foam: Vec<FoamEvent>,
+}
+
+/// The visible particles (interactors are not drawn), in the renderer's layout.
+#[derive(Default)]
+struct ParticleBuffers {
+    pos: Vec<[f32; 2]>,
+    prev_pos: Vec<[f32; 2]>,
+    phase: Vec<Phase>,
+    material: Vec<u8>,
+    flow_uv: Vec<[f32; 2]>,
+    heat: Vec<f32>,
+}
+
+impl ParticleBuffers {
+    fn fill(&mut self, world: &ParticleWorld) {
+        let phases: Vec<Option<Phase>> = world.phases().into_iter().map(render_phase).collect();
+        let prev = world.previous_positions();
+        self.pos.clear();
+        self.prev_pos.clear();
+        self.phase.clear();
+        self.material.clear();
+        self.flow_uv.clear();
+        self.heat.clear();
+        let per_particle = world.positions().iter().zip(&prev).zip(world.material_ids()).zip(world.uvs());
+        for (i, (((p, q), m), uv)) in per_particle.enumerate() {
+            let Some(phase) = phases[m.index()] else { continue };
+            self.pos.push(p.to_array());
+            self.prev_pos.push(q.to_array());
+            self.phase.push(phase);
+            self.material.push(m.0);
+            self.flow_uv.push(uv.to_array());
+            let t = world.temperatures()[i];
+            self.heat.push(((t - GLOW_FROM) / (GLOW_FULL - GLOW_FROM)).clamp(0.0, 1.0));
+        }
+    }
+
+    fn slices(&self) -> ParticleSlices<'_> {
+        ParticleSlices {
+            pos: &self.pos,
+            prev_pos: &self.prev_pos,
+            phase: &self.phase,
+            material: &self.material,
+            flow_uv: &self.flow_uv,
+            heat: &self.heat,
+        }
+    }
+}
+
+fn render_phase(phase: sim::Phase) -> Option<Phase> {
+    match phase {
+        sim::Phase::Solid => Some(Phase::Solid),
+        sim::Phase::Liquid => Some(Phase::Liquid),
+        sim::Phase::Gas => Some(Phase::Gas),
+        sim::Phase::Interactor => None,
+    }
+}
+
+/// Each material's look: its table colour, and how strongly it refracts what is behind it.
+fn palette(table: &MaterialTable) -> Vec<MaterialLook> {
+    table.iter().map(|(_, m)| MaterialLook { rgba: m.colour, refraction: m.refraction }).collect()
 }
 
 impl SceneBuilder {
@@ -21,9 +93,22 @@ impl SceneBuilder {
         let walls_changed = !self.walls_sent;
         if walls_changed {
             self.walls.clear();
-            self.walls.extend_from_slice(map.cells());
+            self.walls.extend(map.bits().iter().map(|&wall| wall as u8));
             self.walls_sent = true;
         }
+        let world = game.particles();
+        if self.palette.len() != world.table().len() {
+            self.palette = palette(world.table());
+        }
+        self.particles.fill(world);
+        self.foam.clear();
+        self.foam.extend(
+            world
+                .foam_events()
+                .iter()
+                .map(|f| FoamEvent { pos: f.pos.to_array(), strength: (f.strength / FOAM_FULL).min(1.0) }),
+        );
+        let heat = game.ship_heat();
         self.sprites.clear();
         if let Some(ship) = game.ship() {
             let pos = ship.prev_pos.lerp(ship.pos, alpha);
@@ -38,9 +123,11 @@ impl SceneBuilder {
         let time = game.tick() as f32 / crate::game::TICK_HZ as f32;
         let mut scene = FrameScene::new(WallImage { width: w, height: h, bytes: &self.walls, walls_changed });
         scene.palette = &self.palette;
+        scene.particles = self.particles.slices();
+        scene.foam = &self.foam;
         scene.sprites = &self.sprites;
-        scene.hud =
-            Hud { visible: true, paused, message: if paused { "PAUSED" } else { "" }, ..Hud::default() };
+        let message = if paused { "PAUSED" } else { "" };
+        scene.hud = Hud { visible: true, heat, paused, message, ..Hud::default() };
         scene.camera = Camera::whole_map(w, h);
         scene.alpha = alpha;
         scene.time = time;

@@ -3,7 +3,10 @@
 //! through `step(InputFrame)`. It never imports rendering, audio or the app.
 
 mod hash;
+mod interactors;
+mod particles;
 mod resources;
+mod rules;
 mod schedule;
 mod ship;
 
@@ -11,12 +14,24 @@ use bevy_ecs::prelude::*;
 use glam::Vec2;
 
 pub use hash::{StateHasher, canonical_bits};
-pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInput, Walls};
+pub use interactors::{Interactors, ShipHeated, ShipTouched};
+pub use particles::{Emitter, Particles};
+pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInput};
+pub use rules::ShipHeat;
 pub use schedule::{Tick, TickSet, new_tick_schedule};
 pub use ship::{Body, SHIP_RADIUS, Ship};
 
+use bevy_ecs::message::MessageRegistry;
+
 use crate::input::{InputFrame, button};
 use crate::level::Level;
+use crate::sim::{MaterialTable, ParticleWorld, SimConfig};
+
+/// Particles a level may hold at once: the talk's 32,768 with room for emitters and reactions.
+pub const PARTICLE_CAPACITY: usize = 65_536;
+/// Interactors on the ship's hull ring (plus one at its centre).
+const SHIP_INTERACTORS: usize = 8;
+const SHIP_INTERACTOR_RADIUS: f32 = 3.0;
 
 pub struct Game {
     world: World,
@@ -40,6 +55,8 @@ pub struct Stats {
     pub particles: ParticleStats,
     pub nonfinite: u64,
     pub ship: Option<[f32; 2]>,
+    pub ship_heat: f32,
+    pub refused_spawns: u64,
     pub paused: bool,
 }
 
@@ -50,21 +67,44 @@ pub struct ParticleStats {
 }
 
 impl Game {
-    pub fn new(level: &Level) -> Game {
+    /// A game on `level` with the material table `materials` (the one the level was validated
+    /// against).
+    pub fn new(level: &Level, materials: MaterialTable) -> Game {
         let mut world = World::new();
+        MessageRegistry::register_message::<ShipTouched>(&mut world);
+        MessageRegistry::register_message::<ShipHeated>(&mut world);
         world.insert_resource(TickInput::default());
         world.insert_resource(TickCount::default());
-        world.insert_resource(Walls(level.walls.clone()));
+
+        let mut sim =
+            ParticleWorld::new(materials, level.walls.clone(), SimConfig::default(), PARTICLE_CAPACITY);
+        particles::fill_pools(&mut sim, level);
         let mut ids = IdAllocator::default();
+        for emitter in particles::emitters(level, &sim) {
+            world.spawn((ids.allocate(), emitter));
+        }
         let (sx, sy) = level.file.ship_start;
         let start = Vec2::new(sx, sy);
-        world.spawn((ids.allocate(), Ship::default(), Body { pos: start, prev_pos: start, vel: Vec2::ZERO }));
+        let hull = Interactors::ring(&mut sim, start, SHIP_RADIUS, SHIP_INTERACTORS, SHIP_INTERACTOR_RADIUS);
+        world.spawn((
+            ids.allocate(),
+            Ship::default(),
+            ShipHeat::default(),
+            hull,
+            Body { pos: start, prev_pos: start, vel: Vec2::ZERO },
+        ));
         world.insert_resource(ids);
+        world.insert_resource(Particles(sim));
 
         let mut schedule = new_tick_schedule();
         schedule.add_systems((
             ship::ship_intent.in_set(TickSet::Input),
-            ship::ship_motion.in_set(TickSet::Prepare),
+            (ship::ship_motion, interactors::follow_entities, particles::run_emitters)
+                .chain()
+                .in_set(TickSet::Prepare),
+            particles::step_particles.in_set(TickSet::Step),
+            interactors::ship_contacts.in_set(TickSet::Writeback),
+            rules::ship_heat.in_set(TickSet::Rules),
         ));
         Game { world, schedule, paused: false }
     }
@@ -102,23 +142,44 @@ impl Game {
     }
 
     pub fn walls(&self) -> &crate::field::WallMap {
-        &self.world.resource::<Walls>().0
+        self.particles().walls()
+    }
+
+    /// The particle world, read-only (rendering, audio, stats).
+    pub fn particles(&self) -> &ParticleWorld {
+        &self.world.resource::<Particles>().0
+    }
+
+    /// The first ship's heat gauge (0 = cold, 1 = full).
+    pub fn ship_heat(&mut self) -> f32 {
+        let mut q = self.world.query::<(&StableId, &ShipHeat)>();
+        q.iter(&self.world).min_by_key(|(id, _)| **id).map_or(0.0, |(_, h)| h.gauge)
     }
 
     /// Hash of every simulation component, entities in stable-id order.
     pub fn state_hash(&mut self) -> u64 {
         let mut h = StateHasher::default();
         h.u64(self.tick());
-        let mut q = self.world.query::<(&StableId, &Ship, &Body)>();
+        h.u64(self.particles().state_hash());
+        let mut q = self.world.query::<(&StableId, &Ship, &Body, &ShipHeat)>();
         let mut ships: Vec<_> = q.iter(&self.world).collect();
-        ships.sort_by_key(|(id, _, _)| **id);
-        for (id, ship, body) in ships {
+        ships.sort_by_key(|(id, ..)| **id);
+        for (id, ship, body, heat) in ships {
             h.u64(id.0 as u64);
             h.f32(ship.angle);
             h.vec2(ship.intent);
             h.vec2(body.pos);
             h.vec2(body.prev_pos);
             h.vec2(body.vel);
+            h.f32(heat.gauge);
+        }
+        let mut q = self.world.query::<(&StableId, &Emitter)>();
+        let mut emitters: Vec<_> = q.iter(&self.world).collect();
+        emitters.sort_by_key(|(id, _)| **id);
+        for (id, e) in emitters {
+            h.u64(id.0 as u64);
+            h.f32(e.owed);
+            h.u64(e.emitted);
         }
         h.finish()
     }
@@ -126,20 +187,36 @@ impl Game {
     /// Count of NaN or infinite values anywhere in the simulated state.
     pub fn nonfinite(&mut self) -> u64 {
         let mut q = self.world.query::<(&Ship, &Body)>();
-        q.iter(&self.world)
+        let ships = q
+            .iter(&self.world)
             .flat_map(|(s, b)| [s.angle, s.intent.x, s.intent.y, b.pos.x, b.pos.y, b.vel.x, b.vel.y])
             .filter(|v| !v.is_finite())
-            .count() as u64
+            .count() as u64;
+        ships + self.particles().nonfinite_count() as u64
     }
 
     pub fn stats(&mut self) -> Stats {
         Stats {
             tick: self.tick(),
             state_hash: format!("{:016x}", self.state_hash()),
-            particles: ParticleStats::default(),
+            particles: self.particle_stats(),
             nonfinite: self.nonfinite(),
             ship: self.ship().map(|s| [s.pos.x, s.pos.y]),
+            ship_heat: self.ship_heat(),
+            refused_spawns: self.particles().refused_spawns(),
             paused: self.paused,
         }
+    }
+
+    fn particle_stats(&self) -> ParticleStats {
+        let sim = self.particles();
+        let by_material = sim
+            .table()
+            .iter()
+            .zip(sim.count_by_material())
+            .filter(|(_, n)| **n > 0)
+            .map(|((_, m), n)| (m.name.clone(), *n as u64))
+            .collect();
+        ParticleStats { total: sim.len() as u64, by_material }
     }
 }

@@ -4,7 +4,8 @@
 use bevy_ecs::prelude::*;
 use glam::Vec2;
 
-use super::resources::{TICK_DT, TickInput, Walls};
+use super::particles::Particles;
+use super::resources::{TICK_DT, TickInput};
 
 /// Thrust at full stick deflection, px/s².
 pub const THRUST: f32 = 900.0;
@@ -46,7 +47,8 @@ pub fn ship_intent(input: Res<TickInput>, mut ships: Query<(&mut Ship, &Body)>) 
 }
 
 /// Prepare set: semi-implicit Euler at the fixed tick, then slide along walls.
-pub fn ship_motion(walls: Res<Walls>, mut ships: Query<(&Ship, &mut Body)>) {
+pub fn ship_motion(particles: Res<Particles>, mut ships: Query<(&Ship, &mut Body)>) {
+    let field = particles.0.field();
     for (ship, mut body) in &mut ships {
         body.prev_pos = body.pos;
         let accel = ship.intent + Vec2::new(0.0, GRAVITY) - body.vel * DRAG;
@@ -56,11 +58,11 @@ pub fn ship_motion(walls: Res<Walls>, mut ships: Query<(&Ship, &mut Body)>) {
         let steps = (travel.length() / (SHIP_RADIUS * 0.5)).ceil().max(1.0) as u32;
         for _ in 0..steps {
             body.pos += travel / steps as f32;
-            if let Some((normal, depth)) = walls.push_out(body.pos, SHIP_RADIUS) {
-                body.pos += normal * depth;
-                let into = body.vel.dot(normal);
+            if let Some(push) = field.push_out(body.pos, SHIP_RADIUS) {
+                body.pos += push.normal * push.depth;
+                let into = body.vel.dot(push.normal);
                 if into < 0.0 {
-                    body.vel -= normal * into * (1.0 + WALL_BOUNCE);
+                    body.vel -= push.normal * into * (1.0 + WALL_BOUNCE);
                 }
             }
         }

@@ -101,7 +101,7 @@ mod tests {
     use super::*;
 
     fn count_walls(walls: &WallMap) -> usize {
-        walls.cells().iter().filter(|&&c| c != 0).count()
+        walls.bits().iter().filter(|&&wall| wall).count()
     }
 
     #[test]

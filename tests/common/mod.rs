@@ -4,18 +4,21 @@
 
 use std::path::PathBuf;
 
+use magmaflow::game::Game;
 use magmaflow::input::InputFrame;
 use magmaflow::level::Level;
+use magmaflow::sim::MaterialTable;
 
 pub fn repo_path(rel: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
 
+pub fn materials() -> MaterialTable {
+    MaterialTable::shipped().expect("assets/materials.ron is valid")
+}
+
 pub fn material_names() -> Vec<String> {
-    ["water", "magma", "rock", "ice", "magnetic", "toxic_gas", "steam", "explosive"]
-        .into_iter()
-        .map(String::from)
-        .collect()
+    materials().iter().map(|(_, m)| m.name.clone()).collect()
 }
 
 pub fn shipped_level(name: &str) -> Level {
@@ -24,6 +27,11 @@ pub fn shipped_level(name: &str) -> Level {
         Ok(level) => level,
         Err(e) => panic!("shipped level {name} does not load:\n{e}"),
     }
+}
+
+/// A game on a shipped level with the shipped materials.
+pub fn shipped_game(name: &str) -> Game {
+    Game::new(&shipped_level(name), materials())
 }
 
 /// A fixed input script: the stick sweeps round a circle, fire pulses every half second.

@@ -1,0 +1,100 @@
+//! The particle world inside the ECS: a resource, the Step system that advances it, and the
+//! level's pools and emitters that fill it. The step itself lives in `crate::sim`.
+
+use bevy_ecs::prelude::*;
+use glam::Vec2;
+
+use super::resources::{StableId, TICK_DT, TickCount};
+use crate::level::{Level, lattice_points};
+use crate::sim::{MaterialId, ParticleWorld, SpawnError};
+
+/// The simulation, owned by the ECS world so systems reach it in a defined order.
+#[derive(Resource)]
+pub struct Particles(pub ParticleWorld);
+
+/// A level emitter: spawns `rate` particles per second between its start and stop ticks.
+#[derive(Component, Clone, Debug)]
+pub struct Emitter {
+    pub material: MaterialId,
+    pub pos: Vec2,
+    pub vel: Vec2,
+    pub rate: f32,
+    pub start_tick: u64,
+    pub stop_tick: Option<u64>,
+    /// Fractional particles owed from earlier ticks.
+    pub owed: f32,
+    /// Particles emitted so far; spreads them across the nozzle deterministically.
+    pub emitted: u64,
+}
+
+/// Width of an emitter's nozzle, px: particles leave side by side, not on top of each other.
+const NOZZLE: f32 = 6.0;
+
+/// Step set: one 60 Hz tick of the particle world (all its substeps).
+pub fn step_particles(mut particles: ResMut<Particles>) {
+    particles.0.step();
+}
+
+/// Prepare set: each active emitter spawns what it owes this tick, emitters in stable-id order.
+pub fn run_emitters(
+    tick: Res<TickCount>,
+    mut particles: ResMut<Particles>,
+    mut emitters: Query<(&StableId, &mut Emitter)>,
+) {
+    let mut list: Vec<_> = emitters.iter_mut().collect();
+    list.sort_by_key(|(id, _)| **id);
+    for (_, mut e) in list {
+        let active = tick.0 >= e.start_tick && e.stop_tick.is_none_or(|stop| tick.0 < stop);
+        if !active {
+            continue;
+        }
+        e.owed += e.rate * TICK_DT;
+        let across = e.vel.try_normalize().unwrap_or(Vec2::X).perp();
+        while e.owed >= 1.0 {
+            e.owed -= 1.0;
+            // Golden-ratio spacing fills the nozzle evenly without a random number.
+            let t = (e.emitted as f32 * 0.618_034).fract() - 0.5;
+            e.emitted += 1;
+            let pos = e.pos + across * (t * NOZZLE);
+            if let Err(SpawnError::Full { .. }) = particles.0.spawn(e.material, pos, e.vel) {
+                // Refusals are counted by the world; stop trying for this tick.
+                e.owed = 0.0;
+            }
+        }
+    }
+}
+
+/// Fills the level's pools; returns how many particles were refused for want of capacity.
+pub fn fill_pools(world: &mut ParticleWorld, level: &Level) -> u64 {
+    let before = world.refused_spawns();
+    for pool in &level.file.pools {
+        let Some(material) = world.table().id(&pool.material) else { continue };
+        for p in lattice_points(&pool.shape, pool.spacing, &level.walls) {
+            if world.spawn(material, p, Vec2::ZERO).is_err() {
+                break;
+            }
+        }
+    }
+    world.refused_spawns() - before
+}
+
+/// The level's emitters as components (validation has checked their materials).
+pub fn emitters(level: &Level, world: &ParticleWorld) -> Vec<Emitter> {
+    level
+        .file
+        .emitters
+        .iter()
+        .filter_map(|e| {
+            Some(Emitter {
+                material: world.table().id(&e.material)?,
+                pos: Vec2::new(e.pos.0, e.pos.1),
+                vel: Vec2::new(e.velocity.0, e.velocity.1),
+                rate: e.rate,
+                start_tick: e.start_tick as u64,
+                stop_tick: e.stop_tick.map(u64::from),
+                owed: 0.0,
+                emitted: 0,
+            })
+        })
+        .collect()
+}

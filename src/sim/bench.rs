@@ -1,0 +1,159 @@
+//! Benchmark of the particle step (DESIGN.md "Benchmarks are named scenes with a thread
+//! sweep; results are reported, not asserted"; NUMERICS "Speed reference"): named scenes at
+//! 1 and 2 threads, the median time of a 1/60 s frame (all substeps) and per stage, with the
+//! hard cases' error figures measured on the same run; plus a sweep of the accuracy knobs
+//! (substeps, bias rate) on the 100-layer column: the speed/error table.
+
+use super::scenes::{self, Scene};
+use super::stage::Stage;
+use serde::Serialize;
+use std::time::Instant;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SimBenchRow {
+    pub scene: String,
+    pub particles: usize,
+    pub threads: usize,
+    pub substeps: u32,
+    /// Median wall time of one tick (ms).
+    pub ms_per_frame: f64,
+    /// Median per stage (ms), in `Stage::ALL` order.
+    pub stage_ms: Vec<(String, f64)>,
+    /// Diameters per tick, at the end of the run.
+    pub rms_speed: f64,
+    /// Diameters.
+    pub min_pair_distance: f32,
+    /// px.
+    pub max_penetration: f32,
+    /// (E_end - E_start) / |E_start| over the timed frames.
+    pub energy_drift: f64,
+    /// What was varied (sweep rows).
+    pub knob: String,
+}
+
+#[derive(Clone, Debug)]
+pub struct BenchOpts {
+    /// Particle counts for dam_break and column.
+    pub sizes: Vec<usize>,
+    pub threads: Vec<usize>,
+    /// Timed frames (median over them); at least 30.
+    pub frames: usize,
+    /// Frames run before timing (the scene gets moving).
+    pub warmup: usize,
+    /// Include the accuracy sweep.
+    pub sweep: bool,
+}
+
+impl Default for BenchOpts {
+    fn default() -> Self {
+        BenchOpts { sizes: vec![32_768, 131_072], threads: vec![1, 2], frames: 30, warmup: 30, sweep: true }
+    }
+}
+
+fn median(mut xs: Vec<f64>) -> f64 {
+    xs.sort_by(f64::total_cmp);
+    if xs.is_empty() { 0.0 } else { xs[xs.len() / 2] }
+}
+
+/// Times `frames` ticks of `s` after `warmup` and measures its errors.
+fn measure(mut s: Scene, threads: usize, opts: &BenchOpts, knob: String) -> SimBenchRow {
+    for _ in 0..opts.warmup {
+        s.world.step();
+    }
+    let e0 = s.world.mechanical_energy();
+    let mut total = Vec::new();
+    let mut stages: Vec<Vec<f64>> = vec![Vec::new(); Stage::ALL.len()];
+    for _ in 0..opts.frames.max(30) {
+        let t = Instant::now();
+        s.world.step();
+        total.push(t.elapsed().as_secs_f64() * 1e3);
+        for (k, st) in Stage::ALL.iter().enumerate() {
+            stages[k].push(s.world.stage_times().get(*st).as_secs_f64() * 1e3);
+        }
+    }
+    let e1 = s.world.mechanical_energy();
+    SimBenchRow {
+        scene: s.name.to_string(),
+        particles: s.world.len(),
+        threads,
+        substeps: s.world.config().substeps,
+        ms_per_frame: median(total),
+        stage_ms: Stage::ALL.iter().zip(stages).map(|(st, v)| (st.name().to_string(), median(v))).collect(),
+        rms_speed: s.world.rms_speed(),
+        min_pair_distance: s.world.min_pair_distance(),
+        max_penetration: s.world.max_wall_penetration(),
+        energy_drift: if e0 != 0.0 { (e1 - e0) / e0.abs() } else { 0.0 },
+        knob,
+    }
+}
+
+fn in_pool<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> R {
+    match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(pool) => pool.install(f),
+        Err(_) => f(),
+    }
+}
+
+/// A column of about `n` particles, twice as deep as wide.
+fn column_of(n: usize) -> Scene {
+    let width = ((n as f32 / 2.0).sqrt() as usize).max(1);
+    scenes::column(n / width, width)
+}
+
+pub fn run(opts: &BenchOpts) -> Vec<SimBenchRow> {
+    let mut rows = Vec::new();
+    for &threads in &opts.threads {
+        for &n in &opts.sizes {
+            rows.push(in_pool(threads, || measure(scenes::dam_break(n), threads, opts, String::new())));
+            rows.push(in_pool(threads, || measure(column_of(n), threads, opts, String::new())));
+        }
+        rows.push(in_pool(threads, || measure(scenes::mixing(20_000), threads, opts, String::new())));
+    }
+    if opts.sweep {
+        rows.extend(sweep(opts));
+    }
+    rows
+}
+
+/// The 100-layer column settled 600 ticks at each knob setting, 2 threads.
+fn sweep(opts: &BenchOpts) -> Vec<SimBenchRow> {
+    let settle = BenchOpts { warmup: 600, ..opts.clone() };
+    let mut rows = Vec::new();
+    for substeps in [2u32, 4, 8] {
+        for expand in [0.06f32, 0.12, 0.48] {
+            let mut s = scenes::column(100, 20);
+            let c = s.world.config_mut();
+            c.substeps = substeps;
+            c.bias_expand = expand;
+            c.bias_contract = 4.0 * expand;
+            let knob = format!("substeps {substeps}, bias rate {expand}/s");
+            rows.push(in_pool(2, || measure(s, 2, &settle, knob)));
+        }
+    }
+    rows
+}
+
+pub fn format_table(rows: &[SimBenchRow]) -> String {
+    let mut out = String::from(
+        "| scene | knob | particles | threads | substeps | ms/frame | grid | contact | heat | integrate | react | compact | events | rms speed (d/tick) | min pair (d) | wall pen (px) | energy drift |\n",
+    );
+    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for r in rows {
+        let stages: Vec<String> = r.stage_ms.iter().map(|(_, ms)| format!("{ms:.2}")).collect();
+        out.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {:.2} | {} | {:.1e} | {:.3} | {:.3} | {:+.1e} |\n",
+            r.scene,
+            r.knob,
+            r.particles,
+            r.threads,
+            r.substeps,
+            r.ms_per_frame,
+            stages.join(" | "),
+            r.rms_speed,
+            r.min_pair_distance,
+            r.max_penetration,
+            r.energy_drift
+        ));
+    }
+    out
+}

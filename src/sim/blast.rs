@@ -1,0 +1,108 @@
+//! Blasts and laser heat: the hooks the game's rules call between ticks (lasers melting ice and
+//! rock, seed "Shooter overview"; explosions) and the react stage's detonations. A blast is a
+//! gather: every particle sums the blasts that reach it, in list order, so many explosions in one
+//! substep stay deterministic. `heat_disc` fills particles nearest the centre first, each up to
+//! its next event (completing a melt, or ignition), like a laser burning in: a block at its
+//! melting point that absorbs Q melts Q/L of mass, within one particle.
+
+use super::config::Parallelism;
+use super::contact::tie_break;
+use super::material::{MaterialTable, Phase};
+use super::par::for_chunks;
+use super::store::{Particles, flag};
+use glam::Vec2;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Blast {
+    pub centre: Vec2,
+    pub radius: f32,
+    /// Velocity change at the centre (px/s), falling linearly to 0 at the radius.
+    pub impulse: f32,
+    /// Enthalpy per unit mass added at the centre, falling off likewise.
+    pub heat: f32,
+}
+
+/// Applies `blasts` to every live, non-interactor particle: pushes free ones, heats all.
+pub fn apply_blasts(p: &mut Particles, table: &MaterialTable, blasts: &[Blast], dt: f32, par: Parallelism) {
+    let (pos, mats, flags, handle) = (&p.pos, &p.material, &p.flags, &p.handle);
+    let data = (p.vel.as_mut_slice(), (p.enthalpy.as_mut_slice(), p.temperature.as_mut_slice()));
+    type Chunk<'c> = (&'c mut [Vec2], (&'c mut [f32], &'c mut [f32]));
+    for_chunks(par, data, |s, (vel, (h, temp)): Chunk| {
+        for k in 0..vel.len() {
+            let i = s + k;
+            let m = table.get(mats[i]);
+            if flags[i] & flag::DEAD != 0 || m.phase == Phase::Interactor {
+                continue;
+            }
+            let mut heated = false;
+            for b in blasts {
+                let off = pos[i] - b.centre;
+                let d = off.length();
+                if d >= b.radius {
+                    continue;
+                }
+                let falloff = 1.0 - d / b.radius;
+                if !m.rigid {
+                    let dir = if d > 1e-6 { off / d } else { tie_break(handle[i], u32::MAX) };
+                    vel[k] += dir * (b.impulse * falloff * dt);
+                }
+                if b.heat > 0.0 {
+                    h[k] += b.heat * falloff;
+                    heated = true;
+                }
+            }
+            if heated {
+                temp[k] = m.temperature(h[k]);
+            }
+        }
+    });
+}
+
+/// Deposits up to `joules` into the particles within `radius` of `centre`, nearest first (ties
+/// by handle), each up to its next event; returns the energy absorbed.
+pub fn heat_disc(p: &mut Particles, table: &MaterialTable, centre: Vec2, radius: f32, joules: f32) -> f32 {
+    if !(joules > 0.0 && radius > 0.0 && centre.is_finite()) {
+        return 0.0;
+    }
+    let mut near: Vec<(u32, u32, usize)> = p
+        .pos
+        .iter()
+        .enumerate()
+        .filter(|&(i, x)| {
+            let m = table.get(p.material[i]);
+            x.distance(centre) <= radius && p.flags[i] & flag::DEAD == 0 && m.phase != Phase::Interactor
+        })
+        .map(|(i, x)| (x.distance_squared(centre).to_bits(), p.handle[i], i))
+        .collect();
+    near.sort_unstable();
+    let mut left = joules;
+    for &(_, _, i) in &near {
+        if left <= 0.0 {
+            break;
+        }
+        let m = table.get(p.material[i]);
+        let need = m.enthalpy_to_next_event(p.enthalpy[i]) * m.mass;
+        if need <= 0.0 {
+            continue;
+        }
+        if need <= left {
+            // Land exactly on the event so the phase switch is not lost to rounding.
+            p.enthalpy[i] += need / m.mass;
+            let reached = |h: f32| {
+                m.phase_after(h).is_some() || m.explosive.is_some_and(|x| m.temperature(h) >= x.ignite_at)
+            };
+            for _ in 0..4 {
+                if reached(p.enthalpy[i]) || (m.melt.is_none() && m.explosive.is_none()) {
+                    break;
+                }
+                p.enthalpy[i] = p.enthalpy[i].next_up();
+            }
+            left -= need;
+        } else {
+            p.enthalpy[i] += left / m.mass;
+            left = 0.0;
+        }
+        p.temperature[i] = m.temperature(p.enthalpy[i]);
+    }
+    joules - left
+}

@@ -1,0 +1,154 @@
+//! Integrate stage (seed: "Update job", "Verlet integration"; NUMERICS "Integration").
+//! Position Verlet with the variable-step correction
+//! `x' = x + (x - x_prev) dt/dt_prev + a dt (dt + dt_prev)/2` (exact for constant acceleration;
+//! the slide's formula coded literally halves gravity). The store keeps the displacement
+//! `x - x_prev` instead of `x_prev`: the same scheme, but the velocity is not re-derived from two
+//! rounded positions every substep (in f32 that cancellation cost 7.6e-5 relative after 1 s of
+//! free fall; the displacement form stays near 1e-7). The displacement per substep is clamped
+//! below the particle radius so nothing tunnels through 1-px walls (NUMERICS "Tunnelling");
+//! walls push out along the field's normal (nearest wall point, exact in concave corners); the
+//! velocity loses its parts into the walls and the tangential part takes the wall friction. The radius
+//! bias is lerped toward its target, contracting about 4x faster than it expands (seed
+//! "Maintaining the incompressibility of liquid").
+
+use super::config::{Parallelism, SimConfig};
+use super::contact::ContactOut;
+use super::material::MaterialTable;
+use super::par::for_chunks;
+use super::store::Particles;
+use crate::field::SignedField;
+use glam::Vec2;
+
+pub struct IntegrateParams<'a> {
+    pub dt: f32,
+    pub dt_prev: f32,
+    pub config: &'a SimConfig,
+    pub field: &'a SignedField,
+    pub par: Parallelism,
+}
+
+/// Push-out passes per substep: a second and third resolve corners where leaving one wall
+/// touches another.
+const WALL_PASSES: usize = 6;
+
+/// Normals of the walls a particle touched this substep (one per push-out pass).
+#[derive(Clone, Copy, Default)]
+pub struct WallHits {
+    normals: [Vec2; WALL_PASSES],
+    n: usize,
+}
+
+impl WallHits {
+    pub fn any(&self) -> bool {
+        self.n > 0
+    }
+
+    /// Removes the parts of `v` that point into a touched wall (two rounds: in a V corner,
+    /// leaving one wall can point into the other) and applies `friction` to the tangential
+    /// part along the first wall (viscous: a Coulomb law made piles stick and slip). `v` is
+    /// the displacement realised after the push-out; its outward part is capped at the
+    /// intended displacement's, so the position correction itself never becomes a bounce.
+    pub fn respond(&self, mut v: Vec2, intended: Vec2, friction: f32) -> Vec2 {
+        for n in &self.normals[..self.n] {
+            let excess = v.dot(*n) - intended.dot(*n).max(0.0);
+            if excess > 0.0 {
+                v -= *n * excess;
+            }
+        }
+        for _ in 0..2 {
+            for n in &self.normals[..self.n] {
+                let vn = v.dot(*n);
+                if vn < 0.0 {
+                    v -= *n * vn;
+                }
+            }
+        }
+        if let Some(n) = self.normals[..self.n].first() {
+            let vn = v.dot(*n);
+            v = *n * vn + (v - *n * vn) * (1.0 - friction);
+        }
+        v
+    }
+}
+
+/// True when the pixel under `x` is farther than `radius` plus a pixel diagonal from any
+/// wall, so no push-out can be needed (one read instead of a push-out query).
+#[inline]
+fn clear_of_walls(field: &SignedField, x: Vec2, radius: f32) -> bool {
+    let (px, py) = (x.x.floor(), x.y.floor());
+    if !(px >= 0.0 && py >= 0.0 && px < field.width() as f32 && py < field.height() as f32) {
+        return false;
+    }
+    field.distance_at(px as u32, py as u32) < -(radius + 1.5)
+}
+
+/// Moves `x` out of the walls; returns the new position and the walls touched.
+#[inline]
+pub fn resolve_walls(field: &SignedField, mut x: Vec2, radius: f32) -> (Vec2, WallHits) {
+    let mut hits = WallHits::default();
+    if clear_of_walls(field, x, radius) {
+        return (x, hits);
+    }
+    for _ in 0..WALL_PASSES {
+        match field.push_out(x, radius) {
+            Some(po) if po.depth > 0.0 => {
+                x += po.normal * po.depth;
+                hits.normals[hits.n] = po.normal;
+                hits.n += 1;
+            }
+            _ => break,
+        }
+    }
+    (x, hits)
+}
+
+/// Clamps `v` to length `max`.
+#[inline]
+pub fn clamp_len(v: Vec2, max: f32) -> Vec2 {
+    let l2 = v.length_squared();
+    if l2 > max * max { v * (max / l2.sqrt()) } else { v }
+}
+
+pub fn run(
+    p: &mut Particles,
+    inv: &[u32],
+    contacts: &[ContactOut],
+    table: &MaterialTable,
+    ip: &IntegrateParams,
+) {
+    let (dt, dt_prev, cfg) = (ip.dt, ip.dt_prev, ip.config);
+    let ratio = dt / dt_prev;
+    let accel_factor = dt * (dt + dt_prev) * 0.5;
+    let mats = &p.material;
+    let data =
+        (p.pos.as_mut_slice(), (p.vel.as_mut_slice(), (p.bias.as_mut_slice(), p.impact.as_mut_slice())));
+    type Chunk<'c> = (&'c mut [Vec2], (&'c mut [Vec2], (&'c mut [f32], &'c mut [f32])));
+    for_chunks(ip.par, data, |s, (pos, (vel, (bias, impact))): Chunk| {
+        for k in 0..pos.len() {
+            let m = table.get(mats[s + k]);
+            if m.rigid {
+                continue;
+            }
+            let c = contacts[inv[s + k] as usize];
+            let x = pos[k];
+            let drag = (1.0 - m.drag * dt).max(0.0);
+            let gravity = cfg.gravity * m.gravity_scale;
+            let free = vel[k] * (ratio * drag) + gravity * accel_factor;
+            let max_step = cfg.max_step * m.radius;
+            let disp = clamp_len(free + c.accel * accel_factor, max_step);
+            let (xn, wall) = resolve_walls(ip.field, x + disp, m.radius);
+            // After a push-out the velocity is the realised displacement (a blocked particle
+            // stops), less any bounce the correction added; without a wall it is the
+            // displacement as computed (re-deriving it from two rounded positions would bring
+            // back the cancellation error).
+            let v = if wall.any() { wall.respond(xn - x, disp, m.wall_friction) } else { disp };
+            let v = clamp_len(v, max_step);
+            pos[k] = xn;
+            vel[k] = v;
+            impact[k] = impact[k].max((v - free).length() / dt);
+            let target = (cfg.bias_gain * c.ingress).clamp(0.0, cfg.bias_max * m.radius);
+            let rate = if target > bias[k] { cfg.bias_expand } else { cfg.bias_contract };
+            bias[k] += (rate * dt).min(1.0) * (target - bias[k]);
+        }
+    });
+}

@@ -1,0 +1,117 @@
+//! Interactors (seed: "One other (mis)use of the particle system"): characters, missiles and
+//! so on are surrounded by dummy particles; whatever touches them is recorded here and becomes
+//! the game's collision events, so there is no second collision system. An interactor is a
+//! pinned particle of the `Interactor` material whose radius is its own (stored as the bias
+//! over the material radius); the game moves it each tick and the step sweeps it from its old
+//! to its new position over the substeps. Its heat gauge measures, it does not take heat from
+//! the fluid: `heat` sums `k w (T_j - T_interactor) dt` over the contacts of every substep.
+
+use super::grid::Grid;
+use super::material::{MAX_MATERIALS, MaterialId, MaterialTable, Phase};
+use super::store::{Handle, Particles};
+
+/// Particles of one material touching an interactor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MaterialCount {
+    pub material: MaterialId,
+    /// Largest number touching at once during the tick.
+    pub count: u32,
+}
+
+/// What touched an interactor during the last tick.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct InteractorContacts {
+    pub touched: Vec<MaterialCount>,
+    /// Heat received (positive when touching hotter particles).
+    pub heat: f32,
+}
+
+impl InteractorContacts {
+    pub fn count(&self, m: MaterialId) -> u32 {
+        self.touched.iter().find(|c| c.material == m).map_or(0, |c| c.count)
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Acc {
+    counts: [u32; MAX_MATERIALS],
+    heat: f32,
+}
+
+/// The live interactors (by handle index, ascending) and their per-tick contact sums.
+#[derive(Default)]
+pub struct Interactors {
+    list: Vec<(u32, Acc)>,
+}
+
+impl Interactors {
+    pub fn add(&mut self, h: Handle) {
+        let acc = Acc { counts: [0; MAX_MATERIALS], heat: 0.0 };
+        let at = self.list.partition_point(|(i, _)| *i < h.index());
+        self.list.insert(at, (h.index(), acc));
+    }
+
+    pub fn remove(&mut self, h: Handle) {
+        self.list.retain(|(i, _)| *i != h.index());
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+
+    /// Largest interactor radius (cell size must cover it).
+    pub fn max_radius(&self, p: &Particles, table: &MaterialTable) -> f32 {
+        let radius = |&(i, _): &(u32, Acc)| {
+            let s = p.handles.slot_of_index(i);
+            table.get(p.material[s]).radius + p.bias[s]
+        };
+        self.list.iter().map(radius).fold(0.0, f32::max)
+    }
+
+    pub fn begin_tick(&mut self) {
+        for (_, a) in &mut self.list {
+            a.counts = [0; MAX_MATERIALS];
+            a.heat = 0.0;
+        }
+    }
+
+    /// Adds this substep's contacts of every interactor.
+    pub fn record(&mut self, p: &Particles, grid: &Grid, table: &MaterialTable, dt: f32) {
+        let bodies = &grid.bodies;
+        for (index, acc) in &mut self.list {
+            let k = grid.inv[p.handles.slot_of_index(*index)] as usize;
+            let bi = bodies[k];
+            let own = table.get(MaterialId(bi.mat));
+            let mut counts = [0u32; MAX_MATERIALS];
+            for (a, b) in grid.rows(k) {
+                for (j, bj) in bodies[a..b].iter().enumerate() {
+                    let other = table.get(MaterialId(bj.mat));
+                    let d = bi.pos.distance(bj.pos);
+                    if a + j == k || other.phase == Phase::Interactor || d >= bi.radius + bj.radius {
+                        continue;
+                    }
+                    counts[bj.mat as usize] += 1;
+                    let (ka, kb) = (own.conductivity, other.conductivity);
+                    if ka > 0.0 && kb > 0.0 {
+                        let w = 1.0 - d / (bi.reach + bj.reach);
+                        acc.heat += 2.0 * ka * kb / (ka + kb) * w * (bj.temp - own.temperature) * dt;
+                    }
+                }
+            }
+            for (c, n) in acc.counts.iter_mut().zip(counts) {
+                *c = (*c).max(n);
+            }
+        }
+    }
+
+    pub fn contacts(&self, h: Handle) -> InteractorContacts {
+        let Some((_, acc)) = self.list.iter().find(|(i, _)| *i == h.index()) else {
+            return InteractorContacts::default();
+        };
+        let touched = (0..MAX_MATERIALS)
+            .filter(|&m| acc.counts[m] > 0)
+            .map(|m| MaterialCount { material: MaterialId(m as u8), count: acc.counts[m] })
+            .collect();
+        InteractorContacts { touched, heat: acc.heat }
+    }
+}

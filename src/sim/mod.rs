@@ -1,0 +1,37 @@
+//! The particle world (DESIGN.md "The particle step", after the GDC 2010 PixelJunk Shooter
+//! talk, Episode 1): a structure-of-arrays store of particles of many materials, a cell grid,
+//! and the stages of the step — grid, contact, heat, integrate, react, compact, events — plus
+//! materials loaded from `assets/materials.ron`, named scenes and a benchmark.
+//! Imports only `crate::field`; no ECS, no GPU.
+
+pub mod bench;
+mod blast;
+mod compact;
+pub mod config;
+mod contact;
+pub mod events;
+mod grid;
+mod hash;
+mod heat;
+mod integrate;
+pub mod interactor;
+pub mod material;
+mod material_load;
+mod measure;
+mod par;
+mod react;
+pub mod scenes;
+pub mod stage;
+mod step;
+pub mod store;
+mod thermo;
+mod world;
+
+pub use config::{Parallelism, SimConfig};
+pub use events::{Explosion, Foam, TickEvents};
+pub use interactor::{InteractorContacts, MaterialCount};
+pub use material::{Explosive, Material, MaterialId, MaterialTable, Phase, Reaction, Transition};
+pub use material_load::MaterialError;
+pub use stage::{Stage, StageTimes};
+pub use store::{BYTES_PER_PARTICLE, Handle};
+pub use world::{ParticleWorld, SpawnError};

@@ -1,0 +1,88 @@
+//! Fixed-size chunked loops over one or more output slices, serial or on rayon, chosen by one
+//! switch (`Parallelism`). Each chunk gets its start index and its own disjoint slices, so a
+//! stage can only write its own particles' slots (gather, DESIGN.md "Determinism"); the chunk
+//! boundaries do not depend on the thread count, and no floats are reduced across chunks.
+
+use super::config::Parallelism;
+
+/// Something that can be split at an index into two disjoint halves: a `&mut [T]`, or a tuple
+/// of them of equal length.
+pub trait Split: Sized + Send {
+    fn len(&self) -> usize;
+    fn split(self, mid: usize) -> (Self, Self);
+}
+
+impl<T: Send> Split for &mut [T] {
+    fn len(&self) -> usize {
+        <[T]>::len(self)
+    }
+    fn split(self, mid: usize) -> (Self, Self) {
+        self.split_at_mut(mid)
+    }
+}
+
+impl<A: Split, B: Split> Split for (A, B) {
+    fn len(&self) -> usize {
+        debug_assert_eq!(self.0.len(), self.1.len(), "zipped slices differ in length");
+        self.0.len()
+    }
+    fn split(self, mid: usize) -> (Self, Self) {
+        let (a0, a1) = self.0.split(mid);
+        let (b0, b1) = self.1.split(mid);
+        ((a0, b0), (a1, b1))
+    }
+}
+
+/// Calls `f(start, chunk)` for consecutive chunks of `chunk` elements (the last may be short).
+pub fn for_chunks<S: Split, F: Fn(usize, S) + Sync>(par: Parallelism, data: S, f: F) {
+    match par {
+        Parallelism::Serial => {
+            let (mut rest, mut start) = (data, 0);
+            let chunk = Parallelism::DEFAULT_CHUNK;
+            while rest.len() > chunk {
+                let (head, tail) = rest.split(chunk);
+                f(start, head);
+                start += chunk;
+                rest = tail;
+            }
+            f(start, rest);
+        }
+        Parallelism::Rayon { chunk } => split_join(0, data, chunk.max(1), &f),
+    }
+}
+
+fn split_join<S: Split, F: Fn(usize, S) + Sync>(start: usize, data: S, chunk: usize, f: &F) {
+    let n = data.len();
+    if n <= chunk {
+        f(start, data);
+        return;
+    }
+    let mid = n.div_ceil(chunk) / 2 * chunk;
+    let (a, b) = data.split(mid);
+    rayon::join(|| split_join(start, a, chunk, f), || split_join(start + mid, b, chunk, f));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chunks_cover_every_index_once_in_both_modes() {
+        for par in [Parallelism::Serial, Parallelism::Rayon { chunk: 7 }] {
+            let mut a = vec![0usize; 100];
+            let mut b = vec![0usize; 100];
+            for_chunks(
+                par,
+                (a.as_mut_slice(), b.as_mut_slice()),
+                |s, (x, y): (&mut [usize], &mut [usize])| {
+                    for k in 0..x.len() {
+                        x[k] += s + k;
+                        y[k] += 1;
+                    }
+                },
+            );
+            assert!(a.iter().enumerate().all(|(i, v)| *v == i));
+            assert!(b.iter().all(|v| *v == 1));
+        }
+    }
+}

@@ -1,0 +1,239 @@
+//! Named scenes, defined once and used by the hard-case tests, the benchmark and (later) the
+//! editor (DESIGN.md "Layout": scenes are never copied). Each builds a walled box, fills it
+//! with hex-packed blocks of particles (spacing one diameter, rows sqrt(3) r apart) and returns
+//! the world with the interior it lives in. All use the shipped `assets/materials.ron`.
+
+use super::config::SimConfig;
+use super::material::{MaterialId, MaterialTable};
+use super::world::ParticleWorld;
+use crate::field::{Rect, WallMap};
+use glam::Vec2;
+
+/// Wall thickness of the scene boxes (px).
+pub const WALL: u32 = 4;
+/// Particle radius of every shipped material (px).
+pub const R: f32 = 2.0;
+/// Hex row spacing.
+pub const ROW: f32 = 1.732_050_8 * R;
+
+pub struct Scene {
+    pub name: &'static str,
+    pub world: ParticleWorld,
+    /// The free inside of the box.
+    pub interior: Rect,
+}
+
+/// The shipped material table (validated by a unit test, so a failure here is a build bug).
+pub fn table() -> MaterialTable {
+    MaterialTable::shipped().expect("assets/materials.ron is valid (material_load tests)")
+}
+
+/// Looks up a shipped material by name.
+pub fn mat(name: &str) -> MaterialId {
+    table().id(name).unwrap_or_else(|| panic!("shipped material {name} exists"))
+}
+
+/// A `width` x `height` box with `WALL`-thick walls all round.
+pub fn boxed(width: u32, height: u32) -> (WallMap, Rect) {
+    let mut walls = WallMap::new(width, height).expect("scene sizes are within MAX_SIDE");
+    walls.fill_rect(Rect { x0: 0, y0: 0, x1: width, y1: height }, true);
+    let interior = Rect { x0: WALL, y0: WALL, x1: width - WALL, y1: height - WALL };
+    walls.fill_rect(interior, false);
+    (walls, interior)
+}
+
+/// An empty box (tests spawn into it).
+pub fn empty(name: &'static str, width: u32, height: u32, config: SimConfig, capacity: usize) -> Scene {
+    let (walls, interior) = boxed(width, height);
+    Scene { name, world: ParticleWorld::new(table(), walls, config, capacity), interior }
+}
+
+/// Spawns a hex-packed block: `cols` per row, `rows` rows, bottom-left particle centre at
+/// (`x0`, `y_bottom`), rows going up; odd rows shifted by a radius. Returns how many.
+pub fn hex_block(
+    w: &mut ParticleWorld,
+    m: MaterialId,
+    x0: f32,
+    y_bottom: f32,
+    cols: usize,
+    rows: usize,
+    temperature: Option<f32>,
+) -> usize {
+    let t = temperature.unwrap_or(w.table().get(m).temperature);
+    let mut n = 0;
+    for row in 0..rows {
+        let shift = if row % 2 == 1 { R } else { 0.0 };
+        for col in 0..cols {
+            let p = Vec2::new(x0 + shift + col as f32 * 2.0 * R, y_bottom - row as f32 * ROW);
+            n += w.spawn_hot(m, p, Vec2::ZERO, t).is_ok() as usize;
+        }
+    }
+    n
+}
+
+/// Inner width that fits `cols` hex-packed particles (with the shifted rows).
+pub fn hex_width(cols: usize) -> f32 {
+    cols as f32 * 2.0 * R + R
+}
+
+fn floor_y(interior: Rect) -> f32 {
+    interior.y1 as f32 - R
+}
+
+/// A water block of about `n` particles against the left wall of a box 2.5x its width.
+pub fn dam_break(n: usize) -> Scene {
+    let cols = (n as f32).sqrt().ceil() as usize;
+    let rows = n.div_ceil(cols);
+    let bw = hex_width(cols);
+    let bh = rows as f32 * ROW;
+    let (width, height) = ((bw * 2.5) as u32 + 2 * WALL, (bh * 1.25) as u32 + 2 * WALL + 8);
+    let mut s = empty("dam_break", width, height, SimConfig::default(), cols * rows);
+    let (x0, fy) = (s.interior.x0 as f32 + R, floor_y(s.interior));
+    hex_block(&mut s.world, mat("water"), x0, fy, cols, rows, None);
+    s
+}
+
+/// Two water blocks mirrored about the box's centre line, `cols` x `rows` each.
+pub fn dam_break_mirror(cols: usize, rows: usize) -> Scene {
+    let bw = cols as f32 * 2.0 * R;
+    let width = (bw * 5.0) as u32 + 2 * WALL;
+    let height = (rows as f32 * ROW * 1.25) as u32 + 2 * WALL + 8;
+    let mut s = empty("dam_break_mirror", width, height, SimConfig::default(), 2 * cols * rows);
+    let (lx, rx) = (s.interior.x0 as f32, s.interior.x1 as f32);
+    let fy = floor_y(s.interior);
+    let water = mat("water");
+    for row in 0..rows {
+        for col in 0..cols {
+            // Square-stacked columns at exactly mirrored x, so the setup is symmetric.
+            let y = fy - row as f32 * 2.0 * R;
+            let dx = R + col as f32 * 2.0 * R;
+            let _ = s.world.spawn(water, Vec2::new(lx + dx, y), Vec2::ZERO);
+            let _ = s.world.spawn(water, Vec2::new(rx - dx, y), Vec2::ZERO);
+        }
+    }
+    s
+}
+
+/// A resting column `layers` deep and `width` particles wide in a box that fits it exactly.
+pub fn column(layers: usize, width: usize) -> Scene {
+    let inner_w = hex_width(width).ceil() as u32;
+    let inner_h = (layers as f32 * ROW * 1.1 + 8.0) as u32;
+    let mut s = empty("column", inner_w + 2 * WALL, inner_h + 2 * WALL, SimConfig::default(), layers * width);
+    let (x0, fy) = (s.interior.x0 as f32 + R, floor_y(s.interior));
+    hex_block(&mut s.world, mat("water"), x0, fy, width, layers, None);
+    s
+}
+
+/// Every material in one cave: water beside magnetic liquid, magma, a rigid ice wall and rock
+/// shelf, steam and toxic gas, an explosive heap, and interactors. About `n` particles.
+pub fn mixing(n: usize) -> Scene {
+    let side = ((n as f32 * 40.0).sqrt() as u32).max(200);
+    let (width, height) = ((side as f32 * 1.6) as u32, (side as f32 / 1.6) as u32 + 40);
+    let mut s = empty("mixing", width, height, SimConfig::default(), 2 * n + 64);
+    let iw = (s.interior.x1 - s.interior.x0) as f32;
+    let (x0, fy) = (s.interior.x0 as f32 + R, floor_y(s.interior));
+    // Shares of n by material: liquids first, then solids, gases, explosive.
+    let parts = [
+        ("water", 0.30),
+        ("magnetic_liquid", 0.10),
+        ("magma", 0.20),
+        ("ice", 0.10),
+        ("rock", 0.10),
+        ("steam", 0.08),
+        ("toxic_gas", 0.06),
+        ("explosive", 0.06),
+    ];
+    let slot_w = iw / parts.len() as f32;
+    for (k, (name, share)) in parts.iter().enumerate() {
+        let count = (n as f32 * share) as usize;
+        let cols = ((slot_w - 4.0 * R) / (2.0 * R)).floor().max(1.0) as usize;
+        let rows = count.div_ceil(cols);
+        let bx = x0 + k as f32 * slot_w;
+        let by = if name.ends_with("gas") || *name == "steam" { fy - 0.35 * (height as f32) } else { fy };
+        hex_block(&mut s.world, mat(name), bx, by, cols, rows, None);
+    }
+    for k in 0..8 {
+        let p = Vec2::new(x0 + (k as f32 + 0.5) * slot_w, s.interior.y0 as f32 + 12.0);
+        let _ = s.world.spawn_interactor(p, 3.0);
+    }
+    s
+}
+
+/// `n` particles packed 25x too dense (spacing 0.2 diameters) in the middle of a box, every
+/// tenth one duplicated exactly onto its neighbour (coincident pairs).
+pub fn dense_spawn(n: usize) -> Scene {
+    let mut s = empty("dense_spawn", 240, 240, SimConfig::default(), n);
+    let water = mat("water");
+    let side = (n as f32).sqrt().ceil() as usize;
+    let spacing = 0.2 * 2.0 * R;
+    let mut last = Vec2::ZERO;
+    for i in 0..n {
+        let p = if i % 10 == 9 {
+            last
+        } else {
+            Vec2::new(100.0 + (i % side) as f32 * spacing, 100.0 + (i / side) as f32 * spacing)
+        };
+        let _ = s.world.spawn(water, p, Vec2::ZERO);
+        last = p;
+    }
+    s
+}
+
+/// A box split by a 1-px wall at x = 200 (particles are fired at it by the test).
+pub fn thin_walls() -> Scene {
+    let mut s = empty("thin_walls", 400, 120, SimConfig::default(), 256);
+    let mut walls = s.world.walls().clone();
+    walls.fill_rect(Rect { x0: 200, y0: 0, x1: 201, y1: 120 }, true);
+    // A second, horizontal 1-px wall (a thin floor) for vertical shots.
+    walls.fill_rect(Rect { x0: 0, y0: 60, x1: 200, y1: 61 }, true);
+    s.world.set_walls(walls);
+    s
+}
+
+/// A V-shaped floor (left) and a slot one grid cell wide (right), with particles above both.
+pub fn v_corner_and_slot() -> Scene {
+    let (width, height) = (320u32, 200u32);
+    let mut s = empty("v_corner_and_slot", width, height, SimConfig::default(), 600);
+    let mut walls = s.world.walls().clone();
+    // V: walls below the lines from (4, 100) down to (80, 190) and up to (156, 100).
+    for y in 100..height {
+        let half = 190i32.saturating_sub(y as i32).max(0) * 76 / 90;
+        for x in 0..160i32 {
+            if (x - 80).abs() > half {
+                walls.set(x as u32, y, true);
+            }
+        }
+    }
+    walls.fill_rect(Rect { x0: 156, y0: 40, x1: 164, y1: height }, true);
+    // Slot: a floor at y = 150 with a 6-px wide, 40-px deep slot at x = 237..243.
+    walls.fill_rect(Rect { x0: 164, y0: 150, x1: 237, y1: height }, true);
+    walls.fill_rect(Rect { x0: 243, y0: 150, x1: width, y1: height }, true);
+    s.world.set_walls(walls);
+    let water = mat("water");
+    for (cx, top) in [(80.0, 20.0), (240.0, 40.0)] {
+        for i in 0..200 {
+            let p = Vec2::new(cx - 28.0 + (i % 15) as f32 * 4.0, top + (i / 15) as f32 * 5.0);
+            let _ = s.world.spawn(water, p, Vec2::ZERO);
+        }
+    }
+    s
+}
+
+/// Two water blocks side by side at 20 and 80 degrees on a rigid rock floor at 50.
+pub fn heat_block() -> Scene {
+    let mut s = empty("heat_block", 200, 100, SimConfig::default(), 1200);
+    let (x0, fy) = (s.interior.x0 as f32 + R, floor_y(s.interior));
+    let water = mat("water");
+    hex_block(&mut s.world, mat("rock"), x0, fy, 47, 2, Some(50.0));
+    hex_block(&mut s.world, water, x0, fy - 2.0 * ROW, 23, 10, Some(20.0));
+    hex_block(&mut s.world, water, x0 + 23.0 * 2.0 * R, fy - 2.0 * ROW, 23, 10, Some(80.0));
+    s
+}
+
+/// A rigid ice block at exactly its melting point (0 degrees, start of the latent band).
+pub fn melt_block() -> Scene {
+    let mut s = empty("melt_block", 120, 100, SimConfig::default(), 600);
+    let (x0, fy) = (s.interior.x0 as f32 + R, floor_y(s.interior));
+    hex_block(&mut s.world, mat("ice"), x0 + 20.0, fy, 16, 12, Some(0.0));
+    s
+}

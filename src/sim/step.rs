@@ -1,0 +1,177 @@
+//! One tick of the particle world, as the pipeline of the seed's job chain (collision and
+//! repulsion, Verlet update, deletion, grid; DESIGN.md "The particle step"):
+//! per substep grid -> contact -> heat -> integrate -> react, then compact -> events once per
+//! tick, each under its own timer. Only what the scene needs runs (no heat pass without a
+//! temperature spread among conducting materials, no reaction pass without a reactive pair).
+
+use super::compact;
+use super::contact::ContactParams;
+use super::grid::GridInput;
+use super::heat::HeatParams;
+use super::integrate::{self, IntegrateParams};
+use super::material::Phase;
+use super::react::ReactParams;
+use super::stage::Stage;
+use super::world::ParticleWorld;
+use std::time::Instant;
+
+impl ParticleWorld {
+    /// Runs one 1/60 s tick (all substeps).
+    pub fn step(&mut self) {
+        self.step_dt(self.config.tick_dt());
+    }
+
+    /// Runs one tick of length `tick_dt` (variable steps use the Verlet dt correction).
+    pub fn step_dt(&mut self, tick_dt: f32) {
+        self.times.clear();
+        self.begin_tick();
+        let substeps = self.config.substeps.max(1);
+        let dt = tick_dt / substeps as f32;
+        let (heat, react) = (self.needs_heat(), self.react_plan(dt));
+        for s in 0..substeps {
+            self.timed(Stage::Grid, |w| w.grid_pass(s, substeps));
+            self.timed(Stage::Contact, |w| w.contact_pass(dt, heat));
+            if heat {
+                self.timed(Stage::Heat, |w| w.heat_pass(dt));
+            }
+            self.timed(Stage::Integrate, |w| w.integrate_pass(dt));
+            if react.any() {
+                self.timed(Stage::React, |w| w.react_pass(&react));
+            }
+            self.dt_prev = dt;
+        }
+        self.timed(Stage::Compact, |w| w.compact_pass());
+        self.timed(Stage::Events, |w| w.events_pass());
+        self.thermal_dirty = heat;
+        self.tick += 1;
+    }
+
+    fn timed(&mut self, stage: Stage, f: impl FnOnce(&mut Self)) {
+        let start = Instant::now();
+        f(self);
+        self.times.add(stage, start.elapsed());
+    }
+
+    fn begin_tick(&mut self) {
+        self.particles.impact.iter_mut().for_each(|x| *x = 0.0);
+        self.interactors.begin_tick();
+        self.events.begin_tick(self.table.reactions().len());
+    }
+
+    fn present(&self) -> impl Iterator<Item = &super::Material> + '_ {
+        self.table.iter().filter(|(id, _)| self.counts[id.index()] > 0).map(|(_, m)| m)
+    }
+
+    /// Heat runs when conducting materials are present with a temperature spread, or a material
+    /// that cools toward ambient is present.
+    fn needs_heat(&self) -> bool {
+        if self.present().any(|m| m.ambient_cooling > 0.0) {
+            return true;
+        }
+        if !self.present().any(|m| m.conductivity > 0.0 && m.phase != Phase::Interactor) {
+            return false;
+        }
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for (t, m) in self.particles.temperature.iter().zip(&self.particles.material) {
+            if self.table.get(*m).phase != Phase::Interactor {
+                lo = lo.min(*t);
+                hi = hi.max(*t);
+            }
+        }
+        hi > lo
+    }
+
+    fn react_plan(&self, dt: f32) -> ReactParams {
+        let present = |id: super::MaterialId| self.counts[id.index()] > 0;
+        ReactParams {
+            dt,
+            phases: self.thermal_dirty || self.needs_heat(),
+            reactions: self.table.reactions().iter().any(|r| present(r.a) && present(r.b)),
+            lifetimes: self.present().any(|m| m.lifetime.is_some()),
+            explosives: self.present().any(|m| m.explosive.is_some()),
+            par: self.config.parallelism,
+        }
+    }
+
+    fn grid_pass(&mut self, substep: u32, substeps: u32) {
+        let bias_max = self.config.bias_max;
+        let fluid = self
+            .present()
+            .filter(|m| m.phase != Phase::Interactor)
+            .map(|m| m.radius * (1.0 + bias_max))
+            .fold(0.0, f32::max);
+        let input = GridInput {
+            table: &self.table,
+            width: self.walls.width() as f32,
+            height: self.walls.height() as f32,
+            max_reach: fluid.max(self.interactors.max_radius(&self.particles, &self.table)),
+            bias_max,
+            interactor_t: (substep + 1) as f32 / substeps as f32,
+            substeps,
+            reorder: substep == 0,
+            par: self.config.parallelism,
+        };
+        self.grid.build(&mut self.particles, &input);
+    }
+
+    fn contact_pass(&mut self, dt: f32, heat: bool) {
+        let c = &self.config;
+        let params = ContactParams {
+            stiffness: c.stiffness,
+            damping: c.pair_damping,
+            viscosity: c.pair_viscosity,
+            inv_dt2: 1.0 / (dt * dt),
+            heat,
+            par: c.parallelism,
+        };
+        self.contacts.run(&self.grid, &self.table, &params);
+        if !self.interactors.is_empty() {
+            self.interactors.record(&self.particles, &self.grid, &self.table, dt);
+        }
+    }
+
+    fn heat_pass(&mut self, dt: f32) {
+        let hp = HeatParams { dt, ambient: self.config.ambient_temperature, par: self.config.parallelism };
+        self.heat.run(&self.grid, &self.contacts.out, &self.table, &mut self.particles, &hp);
+    }
+
+    fn integrate_pass(&mut self, dt: f32) {
+        let ip = IntegrateParams {
+            dt,
+            dt_prev: self.dt_prev,
+            config: &self.config,
+            field: &self.field,
+            par: self.config.parallelism,
+        };
+        integrate::run(&mut self.particles, &self.grid.inv, &self.contacts.out, &self.table, &ip);
+    }
+
+    fn react_pass(&mut self, rp: &ReactParams) {
+        self.react.run(
+            &mut self.particles,
+            &self.grid.inv,
+            &self.contacts.out,
+            &self.table,
+            rp,
+            &mut self.react_out,
+        );
+        self.events.add_react(&mut self.react_out);
+    }
+
+    fn compact_pass(&mut self) {
+        // Interactors end the tick at rest unless the game moves them again.
+        for (i, m) in self.particles.material.iter().enumerate() {
+            if self.table.get(*m).phase == Phase::Interactor {
+                self.particles.vel[i] = glam::Vec2::ZERO;
+            }
+        }
+        let dead = compact::compact(&mut self.particles);
+        if dead > 0 || self.events.reactions.iter().any(|&c| c > 0) || !self.events.explosions.is_empty() {
+            compact::recount(&self.particles, &mut self.counts);
+        }
+    }
+
+    fn events_pass(&mut self) {
+        self.events.collect_foam(&self.particles, &self.table, self.config.foam_threshold);
+    }
+}

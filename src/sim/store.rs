@@ -1,0 +1,272 @@
+//! The particle store: structure-of-arrays, hot data (position, previous position, radius bias)
+//! apart from warm (material, enthalpy, temperature, lifetime, impact) and cold (flow uv, flags,
+//! handle), after the seed's "Heavy use of SoA" slide. Stable handles (generation + slot table,
+//! with an intrusive free list) let entities refer to particles across reorders and deletions.
+//! Capacity is fixed at creation: spawning beyond it is refused, never a reallocation.
+
+use super::material::MaterialId;
+use glam::Vec2;
+use std::mem::size_of;
+
+/// Flag bits (`Particles::flags`).
+pub mod flag {
+    /// Deleted this tick; removed by the compact stage.
+    pub const DEAD: u8 = 1;
+    /// An explosive that went off this tick.
+    pub const DETONATED: u8 = 2;
+}
+
+/// A stable reference to a particle: valid until it is despawned or deleted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Handle {
+    index: u32,
+    generation: u32,
+}
+
+impl Handle {
+    pub fn index(self) -> u32 {
+        self.index
+    }
+}
+
+/// Set in a free entry's `slot`: the rest of the bits link to the next free entry.
+const FREE: u32 = 1 << 31;
+const END: u32 = FREE - 1;
+
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    slot: u32,
+    generation: u32,
+}
+
+/// Slot table: handle index -> current slot.
+#[derive(Clone, Debug)]
+pub struct Handles {
+    entries: Vec<Entry>,
+    free_head: u32,
+}
+
+impl Handles {
+    fn with_capacity(capacity: usize) -> Handles {
+        Handles { entries: Vec::with_capacity(capacity), free_head: END }
+    }
+
+    fn alloc(&mut self, slot: u32) -> Handle {
+        if self.free_head != END {
+            let index = self.free_head;
+            let e = &mut self.entries[index as usize];
+            self.free_head = e.slot & !FREE;
+            e.slot = slot;
+            return Handle { index, generation: e.generation };
+        }
+        self.entries.push(Entry { slot, generation: 0 });
+        Handle { index: self.entries.len() as u32 - 1, generation: 0 }
+    }
+
+    pub(crate) fn free(&mut self, index: u32) {
+        let e = &mut self.entries[index as usize];
+        e.generation = e.generation.wrapping_add(1);
+        e.slot = FREE | self.free_head;
+        self.free_head = index;
+    }
+
+    /// The slot of a live handle.
+    pub fn slot(&self, h: Handle) -> Option<usize> {
+        let e = self.entries.get(h.index as usize)?;
+        (e.generation == h.generation && e.slot & FREE == 0).then_some(e.slot as usize)
+    }
+
+    pub(crate) fn slot_of_index(&self, index: u32) -> usize {
+        self.entries[index as usize].slot as usize
+    }
+
+    pub(crate) fn set_slot(&mut self, index: u32, slot: usize) {
+        self.entries[index as usize].slot = slot as u32;
+    }
+
+    pub(crate) fn handle_of_index(&self, index: u32) -> Handle {
+        Handle { index, generation: self.entries[index as usize].generation }
+    }
+}
+
+/// Everything a particle is, one array per field.
+#[derive(Clone, Debug)]
+pub struct Particles {
+    // hot
+    pub(crate) pos: Vec<Vec2>,
+    /// Displacement over the last substep, `x - x_prev` (see integrate.rs for why this and
+    /// not `x_prev`); for interactors, this tick's move.
+    pub(crate) vel: Vec<Vec2>,
+    pub(crate) bias: Vec<f32>,
+    // warm
+    pub(crate) material: Vec<MaterialId>,
+    pub(crate) enthalpy: Vec<f32>,
+    pub(crate) temperature: Vec<f32>,
+    pub(crate) life: Vec<f32>,
+    /// Largest velocity change of one substep this tick (px/s): foam events, explosive impact.
+    pub(crate) impact: Vec<f32>,
+    // cold
+    pub(crate) uv: Vec<Vec2>,
+    pub(crate) flags: Vec<u8>,
+    pub(crate) handle: Vec<u32>,
+    pub(crate) handles: Handles,
+    capacity: usize,
+}
+
+/// Persistent bytes per particle: every array above plus its slot-table entry (NUMERICS /
+/// issue target: at most 64). Scratch buffers of the stages are not state and not counted.
+pub const BYTES_PER_PARTICLE: usize = 3 * size_of::<Vec2>() // pos, vel, uv
+    + 4 * size_of::<f32>() // bias, enthalpy, temperature, life
+    + size_of::<f32>() // impact
+    + size_of::<MaterialId>()
+    + size_of::<u8>() // flags
+    + size_of::<u32>() // handle index
+    + size_of::<Entry>();
+
+// The issue's budget, checked at compile time as well as by the test below.
+const _: () = assert!(BYTES_PER_PARTICLE <= 64);
+
+/// The values of one new particle.
+pub(crate) struct NewParticle {
+    pub pos: Vec2,
+    pub vel: Vec2,
+    pub bias: f32,
+    pub material: MaterialId,
+    pub enthalpy: f32,
+    pub temperature: f32,
+    pub life: f32,
+    pub uv: Vec2,
+}
+
+impl Particles {
+    pub fn with_capacity(capacity: usize) -> Particles {
+        Particles {
+            pos: Vec::with_capacity(capacity),
+            vel: Vec::with_capacity(capacity),
+            bias: Vec::with_capacity(capacity),
+            material: Vec::with_capacity(capacity),
+            enthalpy: Vec::with_capacity(capacity),
+            temperature: Vec::with_capacity(capacity),
+            life: Vec::with_capacity(capacity),
+            impact: Vec::with_capacity(capacity),
+            uv: Vec::with_capacity(capacity),
+            flags: Vec::with_capacity(capacity),
+            handle: Vec::with_capacity(capacity),
+            handles: Handles::with_capacity(capacity),
+            capacity,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// Appends a particle; `None` when full (the vectors never grow past `capacity`).
+    pub(crate) fn push(&mut self, p: NewParticle) -> Option<Handle> {
+        if self.len() >= self.capacity {
+            return None;
+        }
+        let h = self.handles.alloc(self.len() as u32);
+        self.pos.push(p.pos);
+        self.vel.push(p.vel);
+        self.bias.push(p.bias);
+        self.material.push(p.material);
+        self.enthalpy.push(p.enthalpy);
+        self.temperature.push(p.temperature);
+        self.life.push(p.life);
+        self.impact.push(0.0);
+        self.uv.push(p.uv);
+        self.flags.push(0);
+        self.handle.push(h.index);
+        Some(h)
+    }
+
+    /// Moves particle `from` into slot `to` (overwriting it) and repoints its handle.
+    pub(crate) fn move_slot(&mut self, from: usize, to: usize) {
+        self.pos[to] = self.pos[from];
+        self.vel[to] = self.vel[from];
+        self.bias[to] = self.bias[from];
+        self.material[to] = self.material[from];
+        self.enthalpy[to] = self.enthalpy[from];
+        self.temperature[to] = self.temperature[from];
+        self.life[to] = self.life[from];
+        self.impact[to] = self.impact[from];
+        self.uv[to] = self.uv[from];
+        self.flags[to] = self.flags[from];
+        self.handle[to] = self.handle[from];
+        self.handles.set_slot(self.handle[to], to);
+    }
+
+    pub(crate) fn truncate(&mut self, n: usize) {
+        self.pos.truncate(n);
+        self.vel.truncate(n);
+        self.bias.truncate(n);
+        self.material.truncate(n);
+        self.enthalpy.truncate(n);
+        self.temperature.truncate(n);
+        self.life.truncate(n);
+        self.impact.truncate(n);
+        self.uv.truncate(n);
+        self.flags.truncate(n);
+        self.handle.truncate(n);
+    }
+
+    /// Removes slot `i` now (last particle into the hole) and frees its handle.
+    pub(crate) fn remove_now(&mut self, i: usize) {
+        self.handles.free(self.handle[i]);
+        let last = self.len() - 1;
+        if i != last {
+            self.move_slot(last, i);
+        }
+        self.truncate(last);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn new_at(x: f32) -> NewParticle {
+        NewParticle {
+            pos: Vec2::new(x, 0.0),
+            vel: Vec2::ZERO,
+            bias: 0.0,
+            material: MaterialId(0),
+            enthalpy: 0.0,
+            temperature: 0.0,
+            life: 0.0,
+            uv: Vec2::ZERO,
+        }
+    }
+
+    #[test]
+    fn persistent_state_fits_64_bytes_per_particle() {
+        // 3 x 8 (pos, vel, uv) + 5 x 4 (bias, enthalpy, temperature, life, impact)
+        // + 1 (material) + 1 (flags) + 4 (handle) + 8 (slot entry) = 58.
+        assert_eq!(BYTES_PER_PARTICLE, 58);
+    }
+
+    #[test]
+    fn removal_keeps_other_handles_valid_and_stales_the_removed() {
+        let mut p = Particles::with_capacity(4);
+        let hs: Vec<Handle> = (0..4).map(|i| p.push(new_at(i as f32)).unwrap()).collect();
+        assert!(p.push(new_at(9.0)).is_none(), "capacity is a hard limit");
+        p.remove_now(p.handles.slot(hs[1]).unwrap());
+        assert_eq!(p.handles.slot(hs[1]), None);
+        for &h in [hs[0], hs[2], hs[3]].iter() {
+            let s = p.handles.slot(h).unwrap();
+            assert_eq!(p.pos[s].x, hs.iter().position(|x| *x == h).unwrap() as f32);
+        }
+        let again = p.push(new_at(7.0)).unwrap();
+        assert_eq!(again.index(), hs[1].index(), "freed entries are reused");
+        assert_ne!(again, hs[1], "with a new generation");
+    }
+}

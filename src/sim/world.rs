@@ -1,0 +1,380 @@
+//! `ParticleWorld`: the particle store, the walls and their distance field, and each stage's own
+//! scratch, behind the API the game and renderer use (CONTRACT.md `crate::sim`): spawning
+//! (refused and counted beyond capacity), interactors, laser and blast hooks, wall changes and
+//! read-only views. The step itself is in `step.rs`.
+
+use super::blast::{self, Blast};
+use super::config::SimConfig;
+use super::contact::Contacts;
+use super::events::{Explosion, Foam, TickEvents};
+use super::grid::Grid;
+use super::heat::Heat;
+use super::interactor::{InteractorContacts, Interactors};
+use super::material::{MaterialId, MaterialTable, Phase};
+use super::react::{React, ReactOutput};
+use super::stage::StageTimes;
+use super::store::{Handle, NewParticle, Particles};
+use crate::field::{Rect, SignedField, WallMap};
+use glam::Vec2;
+use std::fmt;
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SpawnError {
+    /// The world holds `capacity` particles already (the refusal is counted).
+    Full {
+        capacity: usize,
+    },
+    UnknownMaterial(u8),
+    /// Position or velocity is NaN or infinite.
+    NotFinite,
+    /// The table has no material of phase `Interactor`.
+    NoInteractorMaterial,
+}
+
+impl fmt::Display for SpawnError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SpawnError::Full { capacity } => {
+                write!(f, "particle world is full ({capacity} particles)")
+            }
+            SpawnError::UnknownMaterial(m) => write!(f, "material id {m} is not in the table"),
+            SpawnError::NotFinite => write!(f, "spawn position or velocity is not finite"),
+            SpawnError::NoInteractorMaterial => {
+                write!(f, "material table has no interactor material")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SpawnError {}
+
+pub struct ParticleWorld {
+    pub(crate) table: MaterialTable,
+    pub(crate) walls: WallMap,
+    pub(crate) field: SignedField,
+    pub(crate) config: SimConfig,
+    pub(crate) particles: Particles,
+    pub(crate) grid: Grid,
+    pub(crate) contacts: Contacts,
+    pub(crate) heat: Heat,
+    pub(crate) react: React,
+    pub(crate) react_out: ReactOutput,
+    pub(crate) interactors: Interactors,
+    pub(crate) events: TickEvents,
+    pub(crate) times: StageTimes,
+    pub(crate) counts: Vec<u32>,
+    pub(crate) tick: u64,
+    pub(crate) dt_prev: f32,
+    pub(crate) refused: u64,
+    pub(crate) spawned: u64,
+    /// Enthalpy changed outside the heat stage (laser, blast): check phases next tick.
+    pub(crate) thermal_dirty: bool,
+}
+
+/// splitmix64: the fixed flow-uv of the n-th spawned particle (seeded, reproducible).
+fn spawn_uv(n: u64) -> Vec2 {
+    let mut z = n.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    Vec2::new((z & 0xFFFF) as f32 / 65536.0, ((z >> 16) & 0xFFFF) as f32 / 65536.0)
+}
+
+impl ParticleWorld {
+    pub fn new(
+        materials: MaterialTable,
+        walls: WallMap,
+        config: SimConfig,
+        capacity: usize,
+    ) -> ParticleWorld {
+        let field = SignedField::exact(&walls);
+        let dt_prev = config.tick_dt() / config.substeps.max(1) as f32;
+        let n = materials.len();
+        ParticleWorld {
+            table: materials,
+            walls,
+            field,
+            config,
+            particles: Particles::with_capacity(capacity),
+            grid: Grid::default(),
+            contacts: Contacts::default(),
+            heat: Heat::default(),
+            react: React::default(),
+            react_out: ReactOutput::default(),
+            interactors: Interactors::default(),
+            events: TickEvents::default(),
+            times: StageTimes::default(),
+            counts: vec![0; n],
+            tick: 0,
+            dt_prev,
+            refused: 0,
+            spawned: 0,
+            thermal_dirty: false,
+        }
+    }
+
+    /// The substep length of the next step.
+    pub(crate) fn substep_dt(&self) -> f32 {
+        self.config.tick_dt() / self.config.substeps.max(1) as f32
+    }
+
+    fn push(
+        &mut self,
+        material: MaterialId,
+        pos: Vec2,
+        vel: Vec2,
+        bias: f32,
+        temperature: f32,
+    ) -> Result<Handle, SpawnError> {
+        let m = self.table.get(material);
+        let enthalpy = m.enthalpy_at(temperature);
+        let new = NewParticle {
+            pos,
+            vel,
+            bias,
+            material,
+            enthalpy,
+            temperature: m.temperature(enthalpy),
+            life: m.lifetime.unwrap_or(f32::INFINITY),
+            uv: spawn_uv(self.spawned),
+        };
+        let Some(h) = self.particles.push(new) else {
+            self.refused += 1;
+            return Err(SpawnError::Full { capacity: self.particles.capacity() });
+        };
+        self.spawned += 1;
+        self.counts[material.index()] += 1;
+        Ok(h)
+    }
+
+    /// Spawns a particle at its material's temperature.
+    pub fn spawn(&mut self, material: MaterialId, pos: Vec2, vel: Vec2) -> Result<Handle, SpawnError> {
+        let t = self
+            .table
+            .materials
+            .get(material.index())
+            .ok_or(SpawnError::UnknownMaterial(material.0))?
+            .temperature;
+        self.spawn_hot(material, pos, vel, t)
+    }
+
+    /// Spawns a particle at `temperature` (clamped into its material's own range).
+    pub fn spawn_hot(
+        &mut self,
+        material: MaterialId,
+        pos: Vec2,
+        vel: Vec2,
+        temperature: f32,
+    ) -> Result<Handle, SpawnError> {
+        let m = self.table.materials.get(material.index()).ok_or(SpawnError::UnknownMaterial(material.0))?;
+        if !(pos.is_finite() && vel.is_finite() && temperature.is_finite()) {
+            return Err(SpawnError::NotFinite);
+        }
+        let dt = self.substep_dt();
+        // Consistent Verlet start (NUMERICS): x_prev = x0 - v0 dt + a dt² / 2, stored as the
+        // displacement x0 - x_prev.
+        let disp = if m.rigid {
+            Vec2::ZERO
+        } else {
+            vel * dt - self.config.gravity * m.gravity_scale * (0.5 * dt * dt)
+        };
+        self.push(material, pos, disp, 0.0, temperature)
+    }
+
+    pub fn spawn_interactor(&mut self, pos: Vec2, radius: f32) -> Result<Handle, SpawnError> {
+        let material = self.table.interactor().ok_or(SpawnError::NoInteractorMaterial)?;
+        if !(pos.is_finite() && radius.is_finite() && radius > 0.0) {
+            return Err(SpawnError::NotFinite);
+        }
+        let m = self.table.get(material);
+        let (bias, t) = (radius - m.radius, m.temperature);
+        let h = self.push(material, pos, Vec2::ZERO, bias, t)?;
+        self.interactors.add(h);
+        Ok(h)
+    }
+
+    /// Moves an interactor; the next step sweeps it from where it was. False if `h` is stale.
+    pub fn move_interactor(&mut self, h: Handle, pos: Vec2) -> bool {
+        match self.particles.handles.slot(h) {
+            Some(s) if pos.is_finite() => {
+                self.particles.vel[s] += pos - self.particles.pos[s];
+                self.particles.pos[s] = pos;
+                true
+            }
+            _ => false,
+        }
+    }
+
+    pub fn contacts(&self, h: Handle) -> InteractorContacts {
+        self.interactors.contacts(h)
+    }
+
+    /// Removes a particle now; other handles stay valid. False if `h` is stale.
+    pub fn despawn(&mut self, h: Handle) -> bool {
+        let Some(s) = self.particles.handles.slot(h) else {
+            return false;
+        };
+        self.interactors.remove(h);
+        self.counts[self.particles.material[s].index()] -= 1;
+        self.particles.remove_now(s);
+        true
+    }
+
+    /// Sets a particle's temperature (scenes, the editor). False if `h` is stale.
+    pub fn set_temperature(&mut self, h: Handle, temperature: f32) -> bool {
+        let Some(s) = self.particles.handles.slot(h) else {
+            return false;
+        };
+        let m = self.table.get(self.particles.material[s]);
+        self.particles.enthalpy[s] = m.enthalpy_at(temperature);
+        self.particles.temperature[s] = m.temperature(self.particles.enthalpy[s]);
+        self.thermal_dirty = true;
+        true
+    }
+
+    /// A laser spot: deposits `joules` nearest the centre first; returns what was absorbed.
+    pub fn heat_disc(&mut self, centre: Vec2, radius: f32, joules: f32) -> f32 {
+        self.thermal_dirty = true;
+        blast::heat_disc(&mut self.particles, &self.table, centre, radius, joules)
+    }
+
+    /// Pushes free particles within `radius` away from `centre` (velocity change `impulse` px/s
+    /// at the centre, falling linearly).
+    pub fn blast(&mut self, centre: Vec2, radius: f32, impulse: f32) {
+        if !(centre.is_finite() && radius > 0.0 && impulse.is_finite()) {
+            return;
+        }
+        let b = [Blast { centre, radius, impulse, heat: 0.0 }];
+        let dt = self.substep_dt();
+        blast::apply_blasts(&mut self.particles, &self.table, &b, dt, self.config.parallelism);
+    }
+
+    /// Clears the wall pixels in `rect` and, with `into`, fills them with particles of that
+    /// material (a laser melting rock into magma); returns how many were spawned.
+    pub fn melt_walls(&mut self, rect: Rect, into: Option<MaterialId>) -> usize {
+        let r = into.map_or(2.0, |m| self.table.get(m).radius);
+        let step = (2.0 * r).max(1.0) as u32;
+        let mut spawned = 0;
+        let (x1, y1) = (rect.x1.min(self.walls.width()), rect.y1.min(self.walls.height()));
+        for by in (rect.y0..y1).step_by(step as usize) {
+            for bx in (rect.x0..x1).step_by(step as usize) {
+                let block = Rect { x0: bx, y0: by, x1: (bx + step).min(x1), y1: (by + step).min(y1) };
+                let had_wall =
+                    (block.y0..block.y1).any(|y| (block.x0..block.x1).any(|x| self.walls.is_wall(x, y)));
+                self.walls.fill_rect(block, false);
+                let centre =
+                    Vec2::new((block.x0 + block.x1) as f32 * 0.5, (block.y0 + block.y1) as f32 * 0.5);
+                if let Some(m) = into.filter(|_| had_wall)
+                    && self.spawn(m, centre, Vec2::ZERO).is_ok()
+                {
+                    spawned += 1;
+                }
+            }
+        }
+        self.field.update_window(&self.walls, rect);
+        spawned
+    }
+
+    pub fn set_walls(&mut self, walls: WallMap) {
+        self.field = SignedField::exact(&walls);
+        self.walls = walls;
+    }
+
+    pub fn walls(&self) -> &WallMap {
+        &self.walls
+    }
+    pub fn field(&self) -> &SignedField {
+        &self.field
+    }
+    pub fn table(&self) -> &MaterialTable {
+        &self.table
+    }
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+    /// Changes the settings between ticks (substeps, parallelism, knobs).
+    pub fn config_mut(&mut self) -> &mut SimConfig {
+        &mut self.config
+    }
+    pub fn tick(&self) -> u64 {
+        self.tick
+    }
+    pub fn len(&self) -> usize {
+        self.particles.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.particles.is_empty()
+    }
+    pub fn capacity(&self) -> usize {
+        self.particles.capacity()
+    }
+    /// Spawns refused because the world was full.
+    pub fn refused_spawns(&self) -> u64 {
+        self.refused
+    }
+    pub fn count_by_material(&self) -> &[u32] {
+        &self.counts
+    }
+    pub fn stage_times(&self) -> &StageTimes {
+        &self.times
+    }
+
+    // Read-only views for rendering and audio (slot order; stable within a tick).
+    pub fn positions(&self) -> &[Vec2] {
+        &self.particles.pos
+    }
+    /// Positions one tick earlier, extrapolated from the last substep's displacement (for
+    /// interpolating between ticks).
+    pub fn previous_positions(&self) -> Vec<Vec2> {
+        let ticks = self.config.substeps.max(1) as f32;
+        self.particles.pos.iter().zip(&self.particles.vel).map(|(p, v)| *p - *v * ticks).collect()
+    }
+    /// Displacement over the last substep (px); interactors: this tick's move.
+    pub fn displacements(&self) -> &[Vec2] {
+        &self.particles.vel
+    }
+    pub fn material_ids(&self) -> &[MaterialId] {
+        &self.particles.material
+    }
+    /// Phase of each material id (index with `material_ids()`).
+    pub fn phases(&self) -> Vec<Phase> {
+        self.table.iter().map(|(_, m)| m.phase).collect()
+    }
+    pub fn temperatures(&self) -> &[f32] {
+        &self.particles.temperature
+    }
+    pub fn enthalpies(&self) -> &[f32] {
+        &self.particles.enthalpy
+    }
+    pub fn biases(&self) -> &[f32] {
+        &self.particles.bias
+    }
+    pub fn uvs(&self) -> &[Vec2] {
+        &self.particles.uv
+    }
+    pub fn events(&self) -> &TickEvents {
+        &self.events
+    }
+    pub fn foam_events(&self) -> &[Foam] {
+        &self.events.foam
+    }
+    pub fn reaction_counts(&self) -> &[u32] {
+        &self.events.reactions
+    }
+    pub fn explosions(&self) -> &[Explosion] {
+        &self.events.explosions
+    }
+    pub fn slot(&self, h: Handle) -> Option<usize> {
+        self.particles.handles.slot(h)
+    }
+    pub fn position(&self, h: Handle) -> Option<Vec2> {
+        self.slot(h).map(|s| self.particles.pos[s])
+    }
+    pub fn material_of(&self, h: Handle) -> Option<MaterialId> {
+        self.slot(h).map(|s| self.particles.material[s])
+    }
+    /// The handle of the particle now in `slot`.
+    pub fn handle_at(&self, slot: usize) -> Option<Handle> {
+        self.particles.handle.get(slot).map(|&i| self.particles.handles.handle_of_index(i))
+    }
+}
