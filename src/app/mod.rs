@@ -12,9 +12,12 @@ use winit::keyboard::PhysicalKey;
 use winit::window::{Window, WindowId};
 
 mod scene;
+mod sound;
 
 pub use scene::SceneBuilder;
+pub use sound::tick_sounds;
 
+use crate::audio::{Audio, AudioMode, SoundEvent};
 use crate::game::{Game, TICK_DT};
 use crate::input::{Gamepads, KeyboardState, merge};
 use crate::level::Level;
@@ -67,6 +70,8 @@ struct App {
     scene: SceneBuilder,
     keyboard: KeyboardState,
     pads: Gamepads,
+    audio: Audio,
+    sounds: Vec<SoundEvent>,
     last: Option<Instant>,
     accumulator: f32,
     frames: u64,
@@ -78,6 +83,8 @@ pub fn run(opts: PlayOptions) -> Result<(), AppError> {
     let event_loop = EventLoop::new().map_err(|e| AppError::NoDisplay(e.to_string()))?;
     event_loop.set_control_flow(ControlFlow::Poll);
     let game = Game::new(&opts.level, opts.materials.clone());
+    let mut audio = Audio::new(AudioMode::Device);
+    audio.set_music(true);
     let mut app = App {
         opts,
         game,
@@ -85,6 +92,8 @@ pub fn run(opts: PlayOptions) -> Result<(), AppError> {
         scene: SceneBuilder::default(),
         keyboard: KeyboardState::default(),
         pads: Gamepads::new(),
+        audio,
+        sounds: Vec::new(),
         last: None,
         accumulator: 0.0,
         frames: 0,
@@ -136,8 +145,14 @@ impl App {
         self.pads.poll();
         while self.accumulator >= TICK_DT {
             let input = merge(self.pads.frame(), self.keyboard.frame());
+            let tick = self.game.tick();
             self.game.step(input);
             self.accumulator -= TICK_DT;
+            if self.game.tick() != tick {
+                self.sounds.clear();
+                tick_sounds(&mut self.game, &mut self.sounds);
+                self.audio.play(&self.sounds);
+            }
         }
         if self.game.paused() { 1.0 } else { self.accumulator / TICK_DT }
     }

@@ -1,0 +1,41 @@
+//! Turns each tick's simulation and game events into sound events: reactions named "sizzle"
+//! in the material table (magma meeting water), the strongest splashes, explosions and the
+//! ship's overheat warning. The game knows nothing of audio; this reads what it reports.
+
+use crate::audio::SoundEvent;
+use crate::game::Game;
+
+/// Heat gauge above which the warning beeps (the audio layer spaces the beeps out).
+const OVERHEAT_AT: f32 = 0.8;
+/// Splashes per tick worth a sound; the rest of a big splash is the same noise.
+const SPLASHES_PER_TICK: usize = 3;
+/// Foam strength (velocity change, px/s) that plays a full-volume splash.
+const SPLASH_FULL: f32 = 400.0;
+
+/// The sound events of the tick just run, appended to `out`.
+pub fn tick_sounds(game: &mut Game, out: &mut Vec<SoundEvent>) {
+    let world = game.particles();
+    let sizzles: u32 = world
+        .table()
+        .reactions()
+        .iter()
+        .zip(world.reaction_counts())
+        .filter(|(rule, _)| rule.name == "sizzle")
+        .map(|(_, n)| *n)
+        .sum();
+    if sizzles > 0 {
+        out.push(SoundEvent::Sizzle { count: sizzles });
+    }
+    let mut splashes: Vec<f32> = world.foam_events().iter().map(|f| f.strength).collect();
+    splashes.sort_by(|a, b| b.total_cmp(a));
+    out.extend(
+        splashes
+            .iter()
+            .take(SPLASHES_PER_TICK)
+            .map(|s| SoundEvent::Splash { strength: (s / SPLASH_FULL).min(1.0) }),
+    );
+    out.extend(world.explosions().iter().map(|e| SoundEvent::Explosion { size: e.radius }));
+    if game.ship_heat() > OVERHEAT_AT {
+        out.push(SoundEvent::OverheatWarning);
+    }
+}

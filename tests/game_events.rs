@@ -1,0 +1,76 @@
+//! Collision events come from interactors: a ship flown into magma heats up through its
+//! interactor particles, and the tick's sounds report the sizzle where magma meets water.
+
+mod common;
+
+use magmaflow::app::tick_sounds;
+use magmaflow::audio::SoundEvent;
+use magmaflow::game::Game;
+use magmaflow::input::InputFrame;
+use magmaflow::level::Level;
+
+/// A closed 240 x 200 box; `pools` is RON for the pools list.
+fn box_level(pools: &str, ship: (f32, f32)) -> Game {
+    let text = format!(
+        "(version: 1, name: \"box\", size: (240, 200), base: Solid,
+          walls: [Carve(points: [(8, 8), (232, 8), (232, 192), (8, 192)])],
+          ship_start: ({}, {}), pools: [{pools}])",
+        ship.0, ship.1
+    );
+    let level = Level::parse(&text, "box.ron", &common::material_names()).expect("test level is valid");
+    Game::new(&level, common::materials())
+}
+
+#[test]
+fn a_ship_held_in_magma_heats_up_through_its_interactors() {
+    let mut game = box_level(
+        "(material: \"magma\", shape: Rect(min: (10, 120), max: (230, 190)), spacing: 4.0)",
+        (120.0, 60.0),
+    );
+    let down = InputFrame { move_y: 127, ..Default::default() };
+    let mut warned = false;
+    let mut sounds = Vec::new();
+    for _ in 0..240 {
+        game.step(down);
+        sounds.clear();
+        tick_sounds(&mut game, &mut sounds);
+        warned |= sounds.contains(&SoundEvent::OverheatWarning);
+    }
+    let heat = game.ship_heat();
+    assert!(heat > 0.8, "four seconds in magma only heated the ship to {heat}");
+    assert!(warned, "the overheat warning never sounded");
+}
+
+#[test]
+fn a_ship_in_open_air_stays_cold() {
+    let mut game = box_level("", (120.0, 60.0));
+    for _ in 0..240 {
+        game.step(InputFrame::NEUTRAL);
+    }
+    assert_eq!(game.ship_heat(), 0.0);
+}
+
+#[test]
+fn magma_poured_on_water_sizzles() {
+    let pools = "(material: \"water\", shape: Rect(min: (10, 150), max: (230, 190)), spacing: 4.0),
+                 (material: \"magma\", shape: Rect(min: (80, 40), max: (160, 80)), spacing: 4.0)";
+    let mut game = box_level(pools, (30.0, 30.0));
+    let (mut sizzles, mut splashes) = (0, 0);
+    let mut sounds = Vec::new();
+    for _ in 0..120 {
+        game.step(InputFrame::NEUTRAL);
+        sounds.clear();
+        tick_sounds(&mut game, &mut sounds);
+        for s in &sounds {
+            match s {
+                SoundEvent::Sizzle { count } => sizzles += count,
+                SoundEvent::Splash { .. } => splashes += 1,
+                _ => {}
+            }
+        }
+    }
+    assert!(sizzles > 20, "only {sizzles} magma-water reactions in two seconds");
+    assert!(splashes > 0, "magma falling into water made no splash");
+    let rock = game.stats().particles.by_material.get("rock").copied().unwrap_or(0);
+    assert!(rock > 20, "the reaction left only {rock} rock particles");
+}
