@@ -12,6 +12,7 @@ use magmaflow::input::InputFrame;
 use magmaflow::level::Level;
 use magmaflow::render::{Renderer, write_png};
 use magmaflow::sim::MaterialTable;
+use magmaflow::sim::bench as sim_bench;
 
 /// The level `play` opens when none is named.
 const DEFAULT_LEVEL: &str = "levels/01_water_cave.ron";
@@ -68,6 +69,9 @@ enum Command {
         /// Frames (render) to time per scene after a warm-up.
         #[arg(long, default_value_t = 10)]
         frames: u32,
+        /// A short run: the smallest size, two threads, no accuracy sweep.
+        #[arg(long)]
+        quick: bool,
     },
     /// Open the stage editor.
     Edit { level: Option<PathBuf> },
@@ -77,6 +81,9 @@ enum Command {
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum BenchTarget {
+    /// The particle step: named scenes, thread sweep, accuracy knobs, error figures.
+    Sim,
+    /// The render graph: time per pass at 1280x720 and 1920x1080.
     Render,
 }
 
@@ -109,7 +116,7 @@ fn main() -> ExitCode {
             let Some((level, table)) = load_level(&level) else { return ExitCode::from(2) };
             render_frame(&level, table, ticks, &out, &size)
         }
-        Command::Bench { what, json, frames } => bench(what, json, frames),
+        Command::Bench { what, json, frames, quick } => bench(what, json, frames, quick),
         Command::Edit { .. } => not_yet("edit"),
     }
 }
@@ -224,8 +231,18 @@ fn render_frame(level: &Level, table: MaterialTable, ticks: u64, out: &Path, siz
     }
 }
 
-fn bench(what: BenchTarget, json: bool, frames: u32) -> ExitCode {
+fn bench(what: BenchTarget, json: bool, frames: u32, quick: bool) -> ExitCode {
     let printed = match what {
+        BenchTarget::Sim => {
+            let defaults = sim_bench::BenchOpts::default();
+            let opts = if quick {
+                sim_bench::BenchOpts { sizes: vec![32_768], threads: vec![2], sweep: false, ..defaults }
+            } else {
+                defaults
+            };
+            let rows = sim_bench::run(&opts);
+            report(&rows, json, || sim_bench::format_table(&rows))
+        }
         BenchTarget::Render => magmaflow::render::bench::run(frames, &magmaflow::render::bench::SIZES)
             .map_err(|e| e.to_string())
             .and_then(|rows| {

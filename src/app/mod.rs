@@ -11,6 +11,7 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::PhysicalKey;
 use winit::window::{Window, WindowId};
 
+mod overlay;
 mod scene;
 mod sound;
 
@@ -23,6 +24,7 @@ use crate::input::{Gamepads, KeyboardState, merge};
 use crate::level::Level;
 use crate::render::{Gpu, RenderError, Renderer};
 use crate::sim::MaterialTable;
+use overlay::Overlay;
 
 /// Never simulate more than this many ticks per rendered frame: after a stall the game slows
 /// down instead of freezing in a catch-up spiral.
@@ -68,6 +70,7 @@ struct App {
     game: Game,
     surface: Option<Surface>,
     scene: SceneBuilder,
+    overlay: Overlay,
     keyboard: KeyboardState,
     pads: Gamepads,
     audio: Audio,
@@ -90,6 +93,7 @@ pub fn run(opts: PlayOptions) -> Result<(), AppError> {
         game,
         surface: None,
         scene: SceneBuilder::default(),
+        overlay: Overlay::default(),
         keyboard: KeyboardState::default(),
         pads: Gamepads::new(),
         audio,
@@ -169,8 +173,15 @@ impl App {
             _ => return,
         };
         let view = texture.texture.create_view(&wgpu::TextureViewDescriptor::default());
-        let frame = self.scene.build(&mut self.game, alpha);
+        self.overlay.update(
+            self.game.paused(),
+            &self.opts.level.file.name,
+            [s.config.width, s.config.height],
+        );
+        let mut frame = self.scene.build(&mut self.game, alpha);
+        frame.egui = self.overlay.layer();
         s.renderer.render(&frame, &view);
+        self.overlay.rendered();
         s.window.pre_present_notify();
         s.renderer.gpu().queue.present(texture);
         self.frames += 1;
