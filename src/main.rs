@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use magmaflow::app::SceneBuilder;
+use magmaflow::field::bench as field_bench;
 use magmaflow::game::Game;
 use magmaflow::input::InputFrame;
 use magmaflow::level::Level;
@@ -83,6 +84,8 @@ enum Command {
 enum BenchTarget {
     /// The particle step: named scenes, thread sweep, accuracy knobs, error figures.
     Sim,
+    /// Distance fields: every method against exact, and the windowed update.
+    Field,
     /// The render graph: time per pass at 1280x720 and 1920x1080.
     Render,
 }
@@ -243,6 +246,26 @@ fn bench(what: BenchTarget, json: bool, frames: u32, quick: bool) -> ExitCode {
             let rows = sim_bench::run(&opts);
             report(&rows, json, || sim_bench::format_table(&rows))
         }
+        BenchTarget::Field => {
+            let (sizes, threads, runs) =
+                if quick { (vec![256, 1024], vec![2], 5) } else { (vec![256, 512, 1024], vec![1, 2], 20) };
+            let rows = field_bench::run(&sizes, &threads, runs);
+            let window = field_window_bench(&threads, runs);
+            if json {
+                let all: Vec<serde_json::Value> = rows
+                    .iter()
+                    .filter_map(|r| serde_json::to_value(r).ok())
+                    .chain(window.iter().filter_map(|r| serde_json::to_value(r).ok()))
+                    .collect();
+                report(&all, true, String::new)
+            } else {
+                Ok(format!(
+                    "## Distance-field methods (median of {runs} runs; errors against the unclamped exact field)\n\n{}\n## Windowed update on the 1024² cave map against a full recompute\n\n{}",
+                    field_bench::format_table(&rows),
+                    field_bench::format_window_table(&window)
+                ))
+            }
+        }
         BenchTarget::Render => magmaflow::render::bench::run(frames, &magmaflow::render::bench::SIZES)
             .map_err(|e| e.to_string())
             .and_then(|rows| {
@@ -262,6 +285,18 @@ fn bench(what: BenchTarget, json: bool, frames: u32, quick: bool) -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// The 8x8, 16x16 and 64x64 melt windows on 1024² at each thread count.
+fn field_window_bench(threads: &[usize], runs: usize) -> Vec<field_bench::WindowBenchRow> {
+    let mut rows = Vec::new();
+    for &t in threads {
+        match rayon::ThreadPoolBuilder::new().num_threads(t).build() {
+            Ok(pool) => rows.extend(pool.install(|| field_bench::run_windowed(1024, &[8, 16, 64], runs))),
+            Err(e) => eprintln!("magmaflow bench: no pool of {t} threads: {e}"),
+        }
+    }
+    rows
 }
 
 /// Rows as one JSON array, or the human table.

@@ -1,0 +1,485 @@
+//! Exact signed Euclidean distance transform with nearest points, integer arithmetic.
+//!
+//! Source: A. Meijster, J. B. T. M. Roerdink, W. H. Hesselink, "A general algorithm for
+//! computing distance transforms in linear time" (2000): a column pass finds, per pixel, the
+//! nearest seed in its column; a row pass takes the lower envelope of the parabolas
+//! `f_i(x) = (x - i)^2 + g(i)^2`. Here the envelope is built in its dual form, the lower convex
+//! hull of the points (i, i^2 + g(i)^2) (Felzenszwalb & Huttenlocher's stack, as a monotone
+//! chain), with exact i64 cross products instead of Meijster's `Sep` divisions.
+//!
+//! Signed in one go: the column pass stores, per pixel, only the nearest pixel of the *other*
+//! kind in its column (a wall pixel for a free one and vice versa). In the row pass a row splits
+//! into maximal runs of one kind; the nearest opposite pixel of a pixel in a run [a, b] lies in
+//! columns a-1..=b+1, because any column i < a-1 is strictly farther than pixel (a-1, y) itself.
+//! So each run needs an envelope over its own columns plus the two bounding pixels, and the two
+//! transforms (to walls, to free space) together cost about one.
+//!
+//! Ties are canonical: the column pass prefers the upper row; the hull drops points on a hull
+//! edge (collinear), and a parabola owns x only from where it is strictly lower than the one
+//! before. So the result is the nearest opposite pixel with the smallest (x, y) among those at
+//! minimal distance (the tests check exactly that against a brute force), and a pixel's answer
+//! depends only on the map within its (clamped) distance: that is what makes the windowed
+//! update in `signed.rs` bit-identical to a full transform.
+//!
+//! Parallel and deterministic: the column pass runs over strips of `STRIP` columns (stored
+//! strip-major so each rayon task owns one contiguous chunk), the row pass over blocks of rows;
+//! every output is computed by exactly one task from shared read-only input.
+
+use rayon::prelude::*;
+
+use super::signed::{NO_NEAR, SignedField, effective_clamp, pack, signed_value};
+use super::wallmap::{Rect, WallMap};
+
+/// Columns per column-pass task (and per contiguous chunk of the column buffer).
+const STRIP: usize = 64;
+/// Rows per row-pass task.
+const BLOCK_ROWS: usize = 8;
+/// Column-pass entry for "no opposite pixel in this column within the clamp".
+const NONE16: u16 = u16::MAX;
+/// Row sentinels for "none above/below": farther than any distance and any clamp (<= 8192)
+/// on a MAX_SIDE map, and still inside i16 after subtracting a row.
+const FAR_ABOVE: i16 = -20000;
+const FAR_BELOW: i16 = 28000;
+
+/// The exact transform with its scratch buffers, reused between calls.
+#[derive(Debug, Default)]
+pub struct Meijster {
+    /// Column pass: nearest opposite row + 1 (0 = the virtual row -1), or NONE16; strip-major.
+    cols: Vec<u16>,
+    /// One row-pass scratch per block of rows.
+    rows: Vec<RowScratch>,
+    /// Output buffers of a windowed transform.
+    win_dist: Vec<f32>,
+    win_near: Vec<u32>,
+}
+
+/// Per-block scratch of the row pass (window-local column indices).
+#[derive(Debug, Default)]
+struct RowScratch {
+    /// Squared vertical distance to the column's nearest opposite pixel, -1 when none.
+    g2: Vec<i32>,
+    /// Row of that pixel.
+    ny: Vec<i32>,
+    /// Squared distance per pixel of the row (i32::MAX where there is none).
+    e2: Vec<i32>,
+    /// The current run's hull, a stack of points [s, key = s^2 + g2] above a sentinel; then, for
+    /// the parabolas kept by `emit`, [s, first owned x] with their g2 and packed nearest point.
+    pts: Vec<[i64; 2]>,
+    hg: Vec<i32>,
+    hn: Vec<u32>,
+}
+
+impl Meijster {
+    pub fn new() -> Meijster {
+        Meijster::default()
+    }
+
+    /// Full transform of `walls` clamped at `max_dist` into a new field.
+    pub fn compute(&mut self, walls: &WallMap, max_dist: u32) -> SignedField {
+        let n = walls.width() as usize * walls.height() as usize;
+        let clamp = effective_clamp(max_dist, walls.width(), walls.height());
+        let mut field =
+            SignedField::from_raw(walls.width(), walls.height(), clamp, vec![0.0; n], vec![NO_NEAR; n]);
+        self.compute_into(walls, &mut field);
+        field
+    }
+
+    /// Full transform into an existing field of the same size, keeping its clamp (no allocation
+    /// after the first call of this size).
+    pub fn compute_into(&mut self, walls: &WallMap, field: &mut SignedField) {
+        if field.width != walls.width() || field.height != walls.height() {
+            *field = self.compute(walls, field.max_dist);
+            return;
+        }
+        let win = Rect::full(walls.width(), walls.height());
+        transform(
+            &mut self.cols,
+            &mut self.rows,
+            walls,
+            field.max_dist,
+            win,
+            &mut field.dist,
+            &mut field.near,
+        );
+    }
+
+    /// Transform of the window `win` only (inner window edges see nothing beyond them); returns
+    /// row-major distances and nearest points of the window.
+    pub(crate) fn compute_window(&mut self, walls: &WallMap, clamp: u32, win: Rect) -> (&[f32], &[u32]) {
+        let n = win.width() as usize * win.height() as usize;
+        self.win_dist.resize(n, 0.0);
+        self.win_near.resize(n, NO_NEAR);
+        let (d, nn) = (&mut self.win_dist[..n], &mut self.win_near[..n]);
+        transform(&mut self.cols, &mut self.rows, walls, clamp, win, d, nn);
+        (&self.win_dist[..n], &self.win_near[..n])
+    }
+}
+
+/// Both passes over `win`, writing `win`-sized row-major outputs.
+fn transform(
+    cols: &mut Vec<u16>,
+    rows: &mut Vec<RowScratch>,
+    walls: &WallMap,
+    clamp: u32,
+    win: Rect,
+    out_dist: &mut [f32],
+    out_near: &mut [u32],
+) {
+    let (ww, wh) = (win.width() as usize, win.height() as usize);
+    if ww == 0 || wh == 0 {
+        return;
+    }
+    let strips = ww.div_ceil(STRIP);
+    cols.resize(strips * wh * STRIP, NONE16);
+    cols.par_chunks_mut(wh * STRIP)
+        .enumerate()
+        .for_each(|(strip, out)| column_strip(walls, win, clamp, strip, out));
+
+    let blocks = wh.div_ceil(BLOCK_ROWS);
+    if rows.len() < blocks {
+        rows.resize_with(blocks, RowScratch::default);
+    }
+    let cols = &cols[..];
+    out_dist
+        .par_chunks_mut(BLOCK_ROWS * ww)
+        .zip(out_near.par_chunks_mut(BLOCK_ROWS * ww))
+        .zip(rows[..blocks].par_iter_mut())
+        .enumerate()
+        .for_each(|(block, ((dist, near), sc))| {
+            sc.reserve(ww);
+            for (r, (dist, near)) in dist.chunks_exact_mut(ww).zip(near.chunks_exact_mut(ww)).enumerate() {
+                row_pass(walls, win, clamp, cols, block * BLOCK_ROWS + r, dist, near, sc);
+            }
+        });
+}
+
+/// Column pass for one strip: per pixel, the nearest row of the other kind in its column
+/// (ties to the upper row), limited to the window and to the clamp. Branch-free lanes of i16
+/// so the compiler vectorises across the strip.
+fn column_strip(walls: &WallMap, win: Rect, clamp: u32, strip: usize, out: &mut [u16]) {
+    let w = walls.width() as usize;
+    let sx0 = win.x0 as usize + strip * STRIP;
+    let lanes = STRIP.min(win.x1 as usize - sx0);
+    let bits = walls.bits();
+    let clamp = clamp.min(8192) as i16;
+    // The virtual wall frame exists only where the window touches the map's edge.
+    let top = if win.y0 == 0 { -1 } else { FAR_ABOVE };
+    let bottom = if win.y1 == walls.height() { walls.height() as i16 } else { FAR_BELOW };
+    let mut last_wall = [top; STRIP];
+    let mut last_free = [FAR_ABOVE; STRIP];
+    // Downward: distance to the nearest opposite pixel above.
+    for (ly, y) in (win.y0..win.y1).enumerate() {
+        let row = &bits[y as usize * w + sx0..][..lanes];
+        let o = &mut out[ly * STRIP..][..lanes];
+        let y = y as i16;
+        for (((o, &wall), lw), lf) in o.iter_mut().zip(row).zip(&mut last_wall).zip(&mut last_free) {
+            // m = all ones for a wall pixel: plain arithmetic, so the lanes vectorise.
+            let m = -(wall as i16);
+            *lw = (y & m) | (*lw & !m);
+            *lf = (*lf & m) | (y & !m);
+            *o = (y - ((*lf & m) | (*lw & !m))) as u16;
+        }
+    }
+    // Upward: compare with the nearest opposite pixel below; encode the winner's row + 1.
+    let mut next_wall = [bottom; STRIP];
+    let mut next_free = [FAR_BELOW; STRIP];
+    for (ly, y) in (win.y0..win.y1).enumerate().rev() {
+        let row = &bits[y as usize * w + sx0..][..lanes];
+        let o = &mut out[ly * STRIP..][..lanes];
+        let y = y as i16;
+        for (((o, &wall), nw), nf) in o.iter_mut().zip(row).zip(&mut next_wall).zip(&mut next_free) {
+            let m = -(wall as i16);
+            *nw = (y & m) | (*nw & !m);
+            *nf = (*nf & m) | (y & !m);
+            let down = ((*nf & m) | (*nw & !m)) - y;
+            let up = *o as i16;
+            let g = down.min(up);
+            let row_of = if down < up { y + down } else { y - up };
+            *o = if g > clamp { NONE16 } else { (row_of + 1) as u16 };
+        }
+    }
+}
+
+impl RowScratch {
+    fn reserve(&mut self, ww: usize) {
+        self.g2.resize(ww, 0);
+        self.ny.resize(ww, 0);
+        self.e2.resize(ww, 0);
+        self.pts.resize(ww + 4, [0; 2]);
+        self.hg.resize(ww + 4, 0);
+        self.hn.resize(ww + 4, 0);
+    }
+}
+
+/// Row pass for window row `ly`: runs of one kind, each with the envelope of its columns'
+/// parabolas plus the two bounding opposite pixels.
+#[allow(clippy::too_many_arguments)]
+fn row_pass(
+    walls: &WallMap,
+    win: Rect,
+    clamp: u32,
+    cols: &[u16],
+    ly: usize,
+    dist: &mut [f32],
+    near: &mut [u32],
+    sc: &mut RowScratch,
+) {
+    let (ww, wh) = (win.width() as usize, win.height() as usize);
+    let y = win.y0 as i32 + ly as i32;
+    let row = &walls.bits()[y as usize * walls.width() as usize + win.x0 as usize..][..ww];
+    let (g2, ny, e2) = (&mut sc.g2[..ww], &mut sc.ny[..ww], &mut sc.e2[..ww]);
+    let (dist, near) = (&mut dist[..ww], &mut near[..ww]);
+    // Gather this row from the strip-major column pass.
+    for (strip, (g2, ny)) in g2.chunks_mut(STRIP).zip(ny.chunks_mut(STRIP)).enumerate() {
+        let src = &cols[strip * wh * STRIP + ly * STRIP..][..g2.len()];
+        for ((g2, ny), &r) in g2.iter_mut().zip(ny.iter_mut()).zip(src) {
+            let row_of = r as i32 - 1;
+            *g2 = if r == NONE16 { -1 } else { (row_of - y) * (row_of - y) };
+            *ny = row_of;
+        }
+    }
+    let left_edge = win.x0 == 0;
+    let right_edge = win.x1 == walls.width();
+    let mut hull = Hull { pts: &mut sc.pts, hg: &mut sc.hg, hn: &mut sc.hn };
+    let mut a = 0usize;
+    while a < ww {
+        let wall = row[a];
+        let b = a + row[a..].iter().position(|&v| v != wall).unwrap_or(ww - a) - 1;
+        // The bounding opposite pixels; past a map edge only the virtual frame of walls exists.
+        let left = a > 0 || (left_edge && !wall);
+        let right = b + 1 < ww || (right_edge && !wall);
+        let q = hull.build(g2, a, b, left, right);
+        let run = Run { a, b, y, x0: win.x0 as i32 };
+        hull.emit(q, &run, g2, ny, &mut e2[a..=b], &mut near[a..=b]);
+        a = b + 1;
+    }
+    // Distances from squared distances, branch-free so it vectorises (sqrtps).
+    let clamp2 = (clamp as i64 * clamp as i64).min(i32::MAX as i64) as i32;
+    let far = clamp as f32;
+    // (Two loops: LLVM does not vectorise them fused.)
+    for ((d, &e2), &wall) in dist.iter_mut().zip(e2.iter()).zip(row) {
+        let e = (e2.min(clamp2) as f32).sqrt();
+        *d = signed_value(wall, if e2 <= clamp2 { e } else { far });
+    }
+    for (n, &e2) in near.iter_mut().zip(e2.iter()) {
+        *n = if e2 <= clamp2 { *n } else { NO_NEAR };
+    }
+}
+
+/// The hull's bottom sentinel (see `Hull::build`): left of every column, above every key.
+const SENTINEL_S: i64 = -(1 << 14);
+const SENTINEL_KEY: i64 = 1 << 44;
+
+/// A run [a, b] of one kind in window row `y` of a window starting at column `x0`.
+struct Run {
+    a: usize,
+    b: usize,
+    y: i32,
+    x0: i32,
+}
+
+/// Lower envelope of the parabolas `(x - s)^2 + g2` of one run, built as the lower convex hull
+/// of the points (s, s^2 + g2) by a monotone chain: Meijster's and Felzenszwalb–Huttenlocher's
+/// stack in its dual form, with exact integer cross products instead of divisions.
+struct Hull<'a> {
+    pts: &'a mut [[i64; 2]],
+    hg: &'a mut [i32],
+    hn: &'a mut [u32],
+}
+
+impl Hull<'_> {
+    /// Builds the hull of the run's points (the bounding pixels with g2 = 0 and every column
+    /// with an opposite pixel); returns its size. A top is popped when its point is on or above
+    /// the segment from the one below it to the new point: it is then never strictly lowest,
+    /// and where it ties, the smaller column below it wins the tie anyway (canonical choice).
+    #[inline(always)]
+    fn build(&mut self, g2: &[i32], a: usize, b: usize, left: bool, right: bool) -> usize {
+        let pts = &mut *self.pts;
+        // The stack's bottom holds a sentinel point far left of and far above every real
+        // point: each real point is then strictly below the segment from the sentinel to any
+        // later point, so the first real point (smallest column: always a hull vertex) is never
+        // popped and the pop loop needs no bounds test. Magnitudes: columns and keys stay below
+        // 2^15 and 2^26, so the cross products stay below 2^59. The top two points live in
+        // registers: (ps, pk) below (ts, tk).
+        pts[0] = [SENTINEL_S, SENTINEL_KEY];
+        let mut q = 1usize;
+        let (mut ps, mut pk, mut ts, mut tk) = (SENTINEL_S, SENTINEL_KEY, 0i64, 0i64);
+        let mut push = |s: i64, key: i64| {
+            if q >= 2 {
+                while (ts - ps) * (key - pk) <= (tk - pk) * (s - ps) {
+                    q -= 1;
+                    (ts, tk) = (ps, pk);
+                    [ps, pk] = pts[q - 2];
+                }
+                (ps, pk) = (ts, tk);
+            }
+            pts[q] = [s, key];
+            q += 1;
+            (ts, tk) = (s, key);
+        };
+        if left {
+            let s = a as i64 - 1;
+            push(s, s * s);
+        }
+        for (s, &g) in (a as i64..).zip(&g2[a..=b]) {
+            if g >= 0 {
+                push(s, s * s + g as i64);
+            }
+        }
+        if right {
+            let s = b as i64 + 1;
+            push(s, s * s);
+        }
+        q - 1
+    }
+
+    /// Writes squared distance and packed nearest point for the run's pixels from the hull of
+    /// size `q`. On an exact tie the smaller column wins: the scan moves on only when strictly
+    /// beaten.
+    #[inline(always)]
+    fn emit(&mut self, q: usize, run: &Run, g2: &[i32], ny: &[i32], e2: &mut [i32], near: &mut [u32]) {
+        if q == 0 {
+            e2.fill(i32::MAX);
+            return;
+        }
+        // First integer x each parabola owns: floor(dkey / (2 ds)) + 1 after the previous one,
+        // clamped to a. The f64 quotient's floor is exact: |dkey| < 2^27 and ds < 2^14, so a
+        // non-integer quotient is at least 1/(2 ds) from an integer, far beyond f64 rounding.
+        // Parabolas that own no integer x of the run are dropped, so the scan below moves on by
+        // at most one parabola per x; the slot after the last kept one holds the end, b + 1.
+        let (a, b) = (run.a as i64, run.b as i64);
+        let (pts, hg, hn) = (&mut *self.pts, &mut *self.hg, &mut *self.hn);
+        let [mut prev_s, mut prev_k] = pts[1];
+        let mut kept = 0usize;
+        for k in 1..=q {
+            let [s, key] = pts[k];
+            let t = if k == 1 {
+                a
+            } else {
+                let z = (key - prev_k) as f64 / (2 * (s - prev_s)) as f64;
+                // floor without SSE4.1 (f64::floor would be a libm call): truncate, then step
+                // down where truncation went up (negative non-integers).
+                let tz = z as i64;
+                (tz - ((tz as f64) > z) as i64 + 1).max(a)
+            };
+            (prev_s, prev_k) = (s, key);
+            if t > b {
+                break;
+            }
+            // The one kept before starts at the same x, so it owns nothing: replace it.
+            kept -= (kept > 0 && pts[kept - 1][1] == t) as usize;
+            // Bounding pixels are the opposite pixels of this row; columns have their own.
+            let bound = s < a || s > b;
+            let row_of = if bound { run.y } else { ny[s as usize] };
+            pts[kept] = [s, t];
+            hg[kept] = if bound { 0 } else { g2[s as usize] };
+            hn[kept] = pack(run.x0 + s as i32, row_of);
+            kept += 1;
+        }
+        pts[kept][1] = b + 1;
+        // Fill each kept parabola's pixels: plain loops over slices (no per-pixel search).
+        for k in 0..kept {
+            let ([s, t], end) = (pts[k], pts[k + 1][1]);
+            let (from, to) = ((t - a) as usize, (end - a) as usize);
+            let (g, n) = (hg[k], hn[k]);
+            for (x, e) in (t..).zip(&mut e2[from..to]) {
+                let dx = (x - s) as i32;
+                *e = dx * dx + g;
+            }
+            near[from..to].fill(n);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::compare::brute_force;
+    use crate::field::signed::unpack;
+    use crate::field::{UNCLAMPED, testmaps};
+
+    /// Asserts the field equals the brute force: every distance bit for bit, and every nearest
+    /// point is the canonical one (at the minimal distance, smallest (x, y) among ties).
+    fn assert_matches_brute_force(walls: &WallMap, clamp: u32, what: &str) {
+        let field = Meijster::new().compute(walls, clamp);
+        let brute = brute_force(walls);
+        let d = field.max_dist() as u64;
+        let mut checked = 0;
+        for (i, &(e2, q)) in brute.iter().enumerate() {
+            let wall = walls.bits()[i];
+            let (want_d, want_n) = if e2 as u64 > d * d {
+                (signed_value(wall, d as f32), NO_NEAR)
+            } else {
+                (signed_value(wall, (e2 as f32).sqrt()), pack(q.0, q.1))
+            };
+            let (x, y) = (i as u32 % walls.width(), i as u32 / walls.width());
+            assert_eq!(field.dist[i].to_bits(), want_d.to_bits(), "{what}: distance at ({x}, {y})");
+            assert_eq!(
+                field.near[i],
+                want_n,
+                "{what}: nearest at ({x}, {y}): {:?} vs {q:?}",
+                unpack(field.near[i])
+            );
+            checked += (want_n != NO_NEAR) as usize;
+        }
+        let any = brute.iter().any(|&(e2, _)| e2 != u32::MAX);
+        assert!(checked > 0 || !any, "{what}: nothing within the clamp");
+    }
+
+    #[test]
+    fn exact_edt_equals_brute_force_on_random_thin_maps() {
+        for seed in 0..6 {
+            assert_matches_brute_force(
+                &testmaps::random_thin(64, 64, seed),
+                UNCLAMPED,
+                &format!("thin {seed}"),
+            );
+        }
+        assert_matches_brute_force(&testmaps::cave(64, 64, 9), UNCLAMPED, "cave");
+        assert_matches_brute_force(&testmaps::synthetic(70, 50), UNCLAMPED, "synthetic");
+    }
+
+    #[test]
+    fn clamped_edt_equals_brute_force_clamped() {
+        for (seed, clamp) in [(1, 1), (2, 3), (3, 7)] {
+            assert_matches_brute_force(
+                &testmaps::random_thin(64, 48, seed),
+                clamp,
+                &format!("clamp {clamp}"),
+            );
+        }
+    }
+
+    #[test]
+    fn degenerate_shapes_equal_brute_force() {
+        // One pixel, one row, one column, widths that are not a multiple of the strip width.
+        // 4096 x 2: the widest map, long runs (the hull's sentinel and i64 magnitudes).
+        let cases = [(1, 1, 0), (1, 1, 1), (37, 1, 2), (1, 41, 3), (33, 9, 4), (65, 17, 5), (4096, 2, 6)];
+        for (w, h, seed) in cases {
+            assert_matches_brute_force(&testmaps::random_thin(w, h, seed), UNCLAMPED, &format!("{w}x{h}"));
+        }
+        let mut one_wall = WallMap::new(5, 5).unwrap_or_else(|e| panic!("{e}"));
+        one_wall.set(2, 2, true);
+        assert_matches_brute_force(&one_wall, UNCLAMPED, "one wall");
+    }
+
+    #[test]
+    fn identical_output_at_one_two_and_three_threads() {
+        let walls = testmaps::cave(301, 203, 4);
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build();
+            let pool = pool.unwrap_or_else(|e| panic!("thread pool: {e}"));
+            pool.install(|| {
+                let full = Meijster::new().compute(&walls, UNCLAMPED);
+                let mut windowed = Meijster::new().compute(&walls, 16);
+                let mut changed = walls.clone();
+                changed.fill_rect(Rect::new(100, 50, 140, 90), false);
+                windowed.update_window(&changed, Rect::new(100, 50, 140, 90));
+                (full, windowed)
+            })
+        };
+        let one = run(1);
+        assert!(one == run(2), "2 threads differ from 1");
+        assert!(one == run(3), "3 threads differ from 1");
+    }
+}
