@@ -196,16 +196,15 @@ fn play_headless(level: &Level, table: MaterialTable, ticks: u64, stats_json: bo
     ExitCode::SUCCESS
 }
 
+/// Frames drawn before the one `render-frame` writes (the window has had them too).
+const RENDER_FRAME_HISTORY: u64 = 8;
+
 /// Steps `level` headless for `ticks` ticks and writes one rendered frame to `out`.
 fn render_frame(level: &Level, table: MaterialTable, ticks: u64, out: &Path, size: &str) -> ExitCode {
     let Some(size) = parse_size(size) else {
         eprintln!("magmaflow render-frame: --size {size:?} is not WIDTHxHEIGHT (for example 1280x720)");
         return ExitCode::from(2);
     };
-    let mut game = Game::new(level, table);
-    for _ in 0..ticks {
-        game.step(InputFrame::NEUTRAL);
-    }
     let mut renderer = match Renderer::new_headless(size) {
         Ok(r) => r,
         Err(e) => {
@@ -213,7 +212,23 @@ fn render_frame(level: &Level, table: MaterialTable, ticks: u64, out: &Path, siz
             return ExitCode::FAILURE;
         }
     };
+    let mut game = Game::new(level, table);
     let mut scenes = SceneBuilder::default();
+    // The last few ticks are drawn too, so image lag and refraction feedback have the history
+    // they have in the window; only the final frame is read back.
+    let warm_from = ticks.saturating_sub(RENDER_FRAME_HISTORY);
+    for tick in 0..ticks {
+        game.step(InputFrame::NEUTRAL);
+        if tick >= warm_from && tick + 1 < ticks {
+            match renderer.headless_view() {
+                Ok(view) => renderer.render(&scenes.build(&mut game, 1.0), &view),
+                Err(e) => {
+                    eprintln!("magmaflow render-frame: {e}");
+                    return ExitCode::FAILURE;
+                }
+            }
+        }
+    }
     let rgba = renderer.render_to_rgba(&scenes.build(&mut game, 1.0));
     match rgba.and_then(|rgba| write_png(out, size[0], size[1], &rgba)) {
         Ok(()) => {

@@ -117,3 +117,35 @@ fn subcommands_not_built_yet_say_so_and_exit_2() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("not implemented yet"));
 }
+
+#[test]
+fn render_frame_writes_a_png_of_the_level() {
+    let out_path = std::env::temp_dir().join(format!("magmaflow-frame-{}.png", std::process::id()));
+    let out_arg = out_path.display().to_string();
+    let out = magmaflow(&[
+        "render-frame",
+        "levels/02_magma_cave.ron",
+        "--ticks",
+        "90",
+        "--out",
+        &out_arg,
+        "--size",
+        "320x180",
+    ]);
+    if !out.status.success() && stderr(&out).contains("no GPU adapter") {
+        assert!(std::env::var("CI").as_deref() != Ok("true"), "CI=true but no adapter: {}", stderr(&out));
+        eprintln!("skipped: {}", stderr(&out));
+        return;
+    }
+    assert!(out.status.success(), "{}", stderr(&out));
+    let (w, h, rgba) = magmaflow::render::read_png(&out_path).expect("a readable PNG");
+    assert_eq!((w, h), (320, 180));
+    // Walls, water and magma: the picture has many distinct colours, not a blank target.
+    let mut colours: Vec<&[u8]> = rgba.chunks_exact(4).collect();
+    colours.sort();
+    colours.dedup();
+    assert!(colours.len() > 500, "only {} distinct colours", colours.len());
+    let bad = magmaflow(&["render-frame", "levels/02_magma_cave.ron", "--out", &out_arg, "--size", "wide"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("WIDTHxHEIGHT"));
+}

@@ -27,8 +27,18 @@ pub struct Emitter {
     pub emitted: u64,
 }
 
-/// Width of an emitter's nozzle, px: particles leave side by side, not on top of each other.
-const NOZZLE: f32 = 6.0;
+/// Narrowest nozzle, px.
+const NOZZLE_MIN: f32 = 6.0;
+/// Widest nozzle, px: a high rate at a low speed makes a wide curtain, not a crush of particles.
+const NOZZLE_MAX: f32 = 96.0;
+/// Slowest speed the nozzle is sized for, px/s (a still emitter would stack particles).
+const NOZZLE_SPEED_MIN: f32 = 30.0;
+
+/// The nozzle width at which `rate` particles per second leaving at `speed` are spaced one
+/// diameter apart: a stream of width w carries speed · w / d² particles per second.
+fn nozzle_width(rate: f32, speed: f32, diameter: f32) -> f32 {
+    (rate * diameter * diameter / speed.max(NOZZLE_SPEED_MIN)).clamp(NOZZLE_MIN, NOZZLE_MAX)
+}
 
 /// Step set: one 60 Hz tick of the particle world (all its substeps).
 pub fn step_particles(mut particles: ResMut<Particles>) {
@@ -49,18 +59,37 @@ pub fn run_emitters(
             continue;
         }
         e.owed += e.rate * TICK_DT;
-        let across = e.vel.try_normalize().unwrap_or(Vec2::X).perp();
-        while e.owed >= 1.0 {
-            e.owed -= 1.0;
-            // Golden-ratio spacing fills the nozzle evenly without a random number.
-            let t = (e.emitted as f32 * 0.618_034).fract() - 0.5;
+        let count = e.owed.floor();
+        e.owed -= count;
+        let diameter = 2.0 * particles.0.table().get(e.material).radius;
+        let speed = e.vel.length();
+        let along = e.vel.try_normalize().unwrap_or(Vec2::Y);
+        let width = nozzle_width(e.rate, speed, diameter);
+        for i in 0..count as u32 {
+            // Golden-ratio spacing fills the nozzle evenly without a random number; particles
+            // of one tick are staggered along the flow by where they would have been emitted.
+            let across = (e.emitted as f32 * 0.618_034).fract() - 0.5;
+            let back = speed.max(NOZZLE_SPEED_MIN) * TICK_DT * (i as f32 / count);
             e.emitted += 1;
-            let pos = e.pos + across * (t * NOZZLE);
+            let pos = e.pos + along.perp() * (across * width) - along * back;
             if let Err(SpawnError::Full { .. }) = particles.0.spawn(e.material, pos, e.vel) {
                 // Refusals are counted by the world; stop trying for this tick.
-                e.owed = 0.0;
+                break;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nozzle_width;
+
+    #[test]
+    fn the_nozzle_widens_so_a_fast_rate_keeps_particles_a_diameter_apart() {
+        // 120 particles/s at 60 px/s, 4 px apart: 120 * 16 / 60 = 32 px wide.
+        assert_eq!(nozzle_width(120.0, 60.0, 4.0), 32.0);
+        assert_eq!(nozzle_width(10.0, 300.0, 4.0), 6.0);
+        assert_eq!(nozzle_width(5000.0, 0.0, 4.0), 96.0);
     }
 }
 
