@@ -10,6 +10,7 @@
 use super::scene::{
     Camera, FoamEvent, FrameScene, Hud, MaterialLook, ParticleSlices, Phase, Sprite, WallImage,
 };
+use crate::field::testmaps::SplitMix64;
 
 pub const WATER: u8 = 0;
 pub const MAGMA: u8 = 1;
@@ -28,25 +29,6 @@ pub fn default_palette() -> Vec<MaterialLook> {
         MaterialLook::from_rgba8([225, 230, 235, 150], 0.0),
         MaterialLook::from_rgba8([120, 210, 60, 170], 0.0),
     ]
-}
-
-/// SplitMix64: tiny, seeded, deterministic.
-#[derive(Clone, Debug)]
-pub struct SplitMix(pub u64);
-
-impl SplitMix {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f32 {
-        (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
-    }
 }
 
 /// An owned scene; [`SyntheticScene::frame`] borrows it as a [`FrameScene`].
@@ -69,7 +51,7 @@ pub struct SyntheticScene {
     pub alpha: f32,
     pub time: f32,
     pub walls_changed: bool,
-    pub rng: SplitMix,
+    pub rng: SplitMix64,
 }
 
 /// A blob of particles to add.
@@ -127,7 +109,7 @@ impl SyntheticScene {
             alpha: 1.0,
             time: 0.0,
             walls_changed: true,
-            rng: SplitMix(seed),
+            rng: SplitMix64::new(seed),
         };
         s.fill_walls(0, 0, width, border);
         s.fill_walls(0, height.saturating_sub(border), width, height);
