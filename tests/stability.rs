@@ -258,9 +258,10 @@ fn mixing_hash(threads: usize, ticks: usize) -> (u64, usize) {
 
 #[test]
 fn mixed_materials_hash_the_same_on_1_2_3_and_8_threads() {
-    // 20,000 particles of every material; 400 ticks (the brief's 2,000 take about 200 s on
-    // this 2-core machine at the current speed: see BENCH.txt).
-    let ticks = 400;
+    // 20,000 particles of every material for 2,000 ticks on four pool sizes: the slowest test
+    // (about 2.5 minutes in the dev profile on a 2-core machine), and the one that proves the
+    // gather-only design.
+    let ticks = 2000;
     let (reference, n) = mixing_hash(1, ticks);
     assert!(n > 10_000);
     for threads in [2, 3, 8] {

@@ -1,17 +1,21 @@
-//! Contact stage: for each particle, gather over the three neighbour rows of the grid (seed:
-//! "Collision job", "Keeping particles apart"). Repulsion in the overlap, summed over contacts
-//! (so proportional to their number), scaled by the per-pair strength and the mass share, with
-//! damping of the relative normal velocity (NUMERICS: pair damping is what holds 100 layers);
-//! the largest ingression of a neighbour (radius-bias target, seed "Maintaining the
-//! incompressibility of liquid"); the set of materials touched (reactions); the conductance sum
-//! (the heat stage's rate clamp). Each particle writes only its own slot: deterministic at any
-//! thread count. Exactly coincident pairs get a direction from their stable ids, never NaN.
+//! Contact stage: for each particle, the pairs within reach in the three neighbour rows of the
+//! grid (seed: "Collision job", "Keeping particles apart"). Repulsion in the overlap, summed
+//! over contacts (so proportional to their number), scaled by the per-pair strength and the
+//! mass share, with damping of the relative normal velocity (NUMERICS: pair damping is what
+//! holds 100 layers); the largest ingression of a neighbour (radius-bias target, seed
+//! "Maintaining the incompressibility of liquid"); the set of materials touched (reactions);
+//! the conductance sum (the heat stage's rate clamp). Exactly coincident pairs get a direction
+//! from their stable ids, never NaN.
+//!
+//! Each pair is computed once inside a block and both sides take their share (halfshell.rs:
+//! deterministic at any thread count); accelerations are summed in f64 (`ContactAcc`).
 
 use super::config::Parallelism;
-use super::grid::{Body, Grid};
-use super::material::MaterialTable;
+use super::grid::{Cold, Grid, Hot};
+use super::halfshell::{self, PairKernel};
+use super::material::{MAX_MATERIALS, MaterialId, MaterialTable};
 use super::par::for_chunks;
-use glam::Vec2;
+use glam::{DVec2, Vec2};
 
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ContactOut {
@@ -38,6 +42,10 @@ pub struct ContactParams {
 #[derive(Default)]
 pub struct Contacts {
     pub(crate) out: Vec<ContactOut>,
+    /// `pairs[a][b]`: the force constants of material a against b.
+    pairs: Vec<PairRow>,
+    /// The sums by sorted index while the blocks run.
+    acc: Vec<ContactAcc>,
 }
 
 /// Sixteen unit directions for coincident pairs.
@@ -66,59 +74,176 @@ pub fn tie_break(id_i: u32, id_j: u32) -> Vec2 {
     if id_i < id_j { d } else { -d }
 }
 
-#[inline]
-fn gather(k: usize, bodies: &[Body], grid: &Grid, t: &MaterialTable, p: &ContactParams) -> ContactOut {
-    let bi = bodies[k];
-    let n_mat = t.len();
-    let row = bi.mat as usize * n_mat;
-    let (mut acc, mut ingress, mut conduct, mut mask) = (Vec2::ZERO, 0.0f32, 0.0f32, 0u32);
-    for (a, b) in grid.rows(k) {
-        for (j, bj) in bodies[a..b].iter().enumerate() {
-            if a + j == k {
-                continue;
-            }
-            let dv = bi.pos - bj.pos;
-            let d2 = dv.length_squared();
-            let reach = bi.reach + bj.reach;
-            if d2 >= reach * reach {
-                continue;
-            }
-            let d = d2.sqrt();
-            let pair = row + bj.mat as usize;
-            if p.heat {
-                conduct += t.conductance[pair] * (1.0 - d / reach);
-            }
-            let touch = bi.radius + bj.radius;
-            if d >= touch {
-                continue;
-            }
-            mask |= 1 << bj.mat;
-            ingress = ingress.max(bi.core + bj.core - d);
-            if bi.pinned {
-                continue;
-            }
-            let n = if d > 1e-6 { dv / d } else { tie_break(bi.id, bj.id) };
-            let push = p.stiffness * t.strength[pair] * (touch - d);
-            let rel = bi.vel - bj.vel;
-            let rel_n = rel.dot(n);
-            // Normal damping plus a tangential (viscous) part: without it, shear modes of a
-            // resting pile have no damping at all and creep for ever.
-            let damp = n * (p.damping * rel_n) + (rel - n * rel_n) * p.viscosity;
-            acc += (n * push - damp) * t.mass_factor[pair];
-        }
+/// The per-pair constants of the force, for one material against every other (precomputed per
+/// substep from the material matrices and the config, so the inner loop does one lookup).
+#[derive(Clone, Copy, Debug, Default)]
+struct PairCoeff {
+    /// stiffness x strength: acceleration per px of overlap (per dt²), before the mass share.
+    push: f32,
+    /// Fraction of the relative normal velocity removed.
+    damping: f32,
+    /// Fraction of the relative tangential velocity removed (viscosity).
+    visc: f32,
+    /// Harmonic-mean conductance of the pair (heat kernel sum).
+    conductance: f32,
+    /// Mass shares of the two sides: a (this row's material) against b, and b against a.
+    share_ab: f32,
+    share_ba: f32,
+}
+
+type PairRow = [PairCoeff; MAX_MATERIALS];
+
+/// One particle as the pair kernel sees it.
+pub struct Me<'g> {
+    hot: Hot,
+    cold: Cold,
+    row: &'g PairRow,
+}
+
+/// What one touching (or, with heat, heat-exchanging) pair gives the particle `me`.
+pub struct PairHit<'g> {
+    other: &'g Cold,
+    /// Acceleration on `me` before its mass share (the other side gets minus this).
+    force: Vec2,
+    ingress: f32,
+    /// Conductance x kernel weight (heat stage's rate clamp).
+    conduct: f32,
+    touching: bool,
+}
+
+/// The pair law: repulsion in the overlap, `n push (touch - d)`, less damping of the relative
+/// normal velocity and a viscous (tangential) part: without it, shear modes of a resting pile
+/// have no damping at all and creep for ever (the seed's per-pair repulsion; NUMERICS: pair
+/// damping is what holds 100 layers). Antisymmetric to the last bit (swapping the pair flips
+/// `n` and `rel` exactly). Candidates are filtered by squared distance first, so a pair that
+/// does not touch costs five flops and no square root.
+#[inline(always)]
+fn pair<'g, const HEAT: bool>(me: &Me<'g>, h: &Hot, other: impl FnOnce() -> &'g Cold) -> Option<PairHit<'g>> {
+    let (dx, dy) = (me.hot.x - h.x, me.hot.y - h.y);
+    let d2 = dx * dx + dy * dy;
+    let touch = me.hot.radius + h.radius;
+    let cut = if HEAT { me.hot.reach + h.reach } else { touch };
+    if d2 >= cut * cut {
+        return None;
     }
-    ContactOut { accel: acc * p.inv_dt2, ingress, conduct, mask }
+    let c = other();
+    let pc = &me.row[c.mat as usize % MAX_MATERIALS];
+    let d = d2.sqrt();
+    let conduct = if HEAT { pc.conductance * (1.0 - d / cut) } else { 0.0 };
+    if HEAT && d >= touch {
+        return Some(PairHit { other: c, force: Vec2::ZERO, ingress: 0.0, conduct, touching: false });
+    }
+    let n = if d > 1e-6 { Vec2::new(dx, dy) / d } else { tie_break(me.cold.id, c.id) };
+    let rel = me.cold.vel - c.vel;
+    let rel_n = rel.dot(n);
+    let force = n * (pc.push * (touch - d)) - (n * (pc.damping * rel_n) + (rel - n * rel_n) * pc.visc);
+    Some(PairHit { other: c, force, ingress: me.cold.core + c.core - d, conduct, touching: true })
+}
+
+/// A particle's contact sums while its block is visited. Accelerations are summed in f64: the
+/// sum of a particle's few f32 pair terms is then exact (or nearly so), so it does not depend on
+/// the order the pairs come in. With f32 sums, the fixed scan direction of the rows made
+/// rounding residuals of mirrored particles systematically different, and a mirrored dam break
+/// drifted sideways.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ContactAcc {
+    out: ContactOut,
+    accel: DVec2,
+}
+
+#[inline(always)]
+fn add(o: &mut ContactAcc, hit: &PairHit, force: Vec2, other_mat: u8) {
+    o.out.conduct += hit.conduct;
+    if hit.touching {
+        o.accel += force.as_dvec2();
+        o.out.ingress = o.out.ingress.max(hit.ingress);
+        o.out.mask |= 1 << (other_mat as u32 % 32);
+    }
+}
+
+/// The contact stage as a half-shell kernel (halfshell.rs).
+struct Kernel<'g, const HEAT: bool> {
+    grid: &'g Grid,
+    pairs: &'g [PairRow],
+}
+
+impl<'g, const HEAT: bool> PairKernel for Kernel<'g, HEAT> {
+    type Acc = ContactAcc;
+    type Me = Me<'g>;
+    type Hit = PairHit<'g>;
+
+    #[inline(always)]
+    fn me(&self, k: usize) -> Me<'g> {
+        let cold = self.grid.cold[k];
+        Me { hot: self.grid.hot[k], cold, row: &self.pairs[cold.mat as usize] }
+    }
+
+    #[inline(always)]
+    fn pair(&self, me: &Me<'g>, j: usize, h: &Hot) -> Option<PairHit<'g>> {
+        let cold = &self.grid.cold;
+        pair::<HEAT>(me, h, || &cold[j])
+    }
+
+    #[inline(always)]
+    fn mine(&self, me: &Me<'g>, acc: &mut ContactAcc, hit: &PairHit<'g>) {
+        let pc = &me.row[hit.other.mat as usize % MAX_MATERIALS];
+        add(acc, hit, hit.force * pc.share_ab, hit.other.mat);
+    }
+
+    #[inline(always)]
+    fn theirs(&self, me: &Me<'g>, acc: &mut ContactAcc, hit: &PairHit<'g>) {
+        let pc = &me.row[hit.other.mat as usize % MAX_MATERIALS];
+        add(acc, hit, hit.force * -pc.share_ba, me.cold.mat);
+    }
+
+    #[inline(always)]
+    fn merge(&self, acc: &mut ContactAcc, mine: ContactAcc) {
+        acc.accel += mine.accel;
+        acc.out.ingress = acc.out.ingress.max(mine.out.ingress);
+        acc.out.conduct += mine.out.conduct;
+        acc.out.mask |= mine.out.mask;
+    }
 }
 
 impl Contacts {
     pub fn run(&mut self, grid: &Grid, table: &MaterialTable, params: &ContactParams) {
-        let bodies = &grid.bodies;
-        self.out.resize(bodies.len(), ContactOut::default());
+        self.fill_pairs(table, params);
+        let n = grid.hot.len();
+        self.acc.resize(n, ContactAcc::default());
+        let pairs = &self.pairs;
+        if params.heat {
+            halfshell::run(grid, params.par, &Kernel::<true> { grid, pairs }, &mut self.acc);
+        } else {
+            halfshell::run(grid, params.par, &Kernel::<false> { grid, pairs }, &mut self.acc);
+        }
+        self.out.resize(n, ContactOut::default());
+        let (acc, cold, inv_dt2) = (&self.acc, &grid.cold, params.inv_dt2);
         for_chunks(params.par, self.out.as_mut_slice(), |s, out: &mut [ContactOut]| {
             for (k, o) in out.iter_mut().enumerate() {
-                *o = gather(s + k, bodies, grid, table, params);
+                let a = acc[s + k];
+                // Pinned particles feel no force (they still touch, heat and react).
+                let accel = if cold[s + k].pinned { Vec2::ZERO } else { a.accel.as_vec2() * inv_dt2 };
+                *o = ContactOut { accel, ..a.out };
             }
         });
+    }
+
+    fn fill_pairs(&mut self, t: &MaterialTable, p: &ContactParams) {
+        let n = t.len();
+        self.pairs.resize(n, [PairCoeff::default(); MAX_MATERIALS]);
+        for (a, row) in self.pairs.iter_mut().enumerate() {
+            for (b, pc) in row.iter_mut().enumerate().take(n) {
+                let (ida, idb) = (MaterialId(a as u8), MaterialId(b as u8));
+                *pc = PairCoeff {
+                    push: p.stiffness * t.strength(ida, idb),
+                    damping: p.damping,
+                    visc: p.viscosity,
+                    conductance: t.conductance(ida, idb),
+                    share_ab: t.mass_factor(ida, idb),
+                    share_ba: t.mass_factor(idb, ida),
+                };
+            }
+        }
     }
 }
 

@@ -2,29 +2,38 @@
 //! diameter (NUMERICS "Speed reference": one diameter, not the seed's coarse 44x28 grid, which
 //! costs about 5x). At the first substep of a tick the particle arrays themselves are reordered
 //! by cell (and the handles repointed); later substeps sort an index permutation only, and the
-//! contact stages read a compact, cell-ordered copy of what they need (`Body`), so the three
-//! neighbour rows of a particle are contiguous ranges. All of it is deterministic: a stable sort
-//! of integer keys.
+//! contact stages read a compact, cell-ordered copy of what they need (`Hot` for the distance
+//! test of every candidate, `Cold` for touching pairs), so the three neighbour rows of a
+//! particle are contiguous ranges. All of it is deterministic: a stable sort of integer keys
+//! (keys and body copies in parallel chunks, the counting itself serial in slot order).
 
 use super::config::Parallelism;
-use super::material::{MaterialTable, Phase};
+use super::material::{MAX_MATERIALS, MaterialTable, Phase};
 use super::par::for_chunks;
 use super::store::Particles;
 use glam::Vec2;
 
-/// What the contact, heat and interactor passes read of a particle, in cell order.
+/// What the contact test reads of a particle for every candidate pair, in cell order: 16
+/// bytes, so the three neighbour rows are contiguous runs of these and a cache line holds four.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Body {
-    pub pos: Vec2,
-    /// Displacement over the last substep.
-    pub vel: Vec2,
+#[repr(C, align(16))]
+pub struct Hot {
+    pub x: f32,
+    pub y: f32,
     /// Contact radius: material radius + bias.
     pub radius: f32,
-    /// Geometric radius (material radius; an interactor's own radius).
-    pub core: f32,
     /// Largest radius this particle can have (with the largest bias): heat kernel and search.
     pub reach: f32,
-    pub temp: f32,
+}
+
+/// What the contact and interactor passes read of a touching neighbour only (kept apart from
+/// `Hot` so the distance test streams 16 bytes per candidate, not 40).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Cold {
+    /// Displacement over the last substep.
+    pub vel: Vec2,
+    /// Geometric radius (material radius; an interactor's own radius).
+    pub core: f32,
     /// Handle index: a stable id for tie-breaks.
     pub id: u32,
     pub mat: u8,
@@ -59,10 +68,20 @@ pub struct Grid {
     pub(crate) inv: Vec<u32>,
     /// Cell of each sorted index.
     pub(crate) skey: Vec<u32>,
-    pub(crate) bodies: Vec<Body>,
+    pub(crate) hot: Vec<Hot>,
+    pub(crate) cold: Vec<Cold>,
+    /// Temperature by sorted index (heat and interactor passes).
+    pub(crate) temp: Vec<f32>,
     keys: Vec<u32>,
     cursor: Vec<u32>,
     scratch: Reorder,
+}
+
+/// The neighbour rows of the last cell looked up (`Grid::neighbours_cached`).
+#[derive(Clone, Copy, Default)]
+pub struct RowCache {
+    key: Option<u32>,
+    rows: [(usize, usize); 3],
 }
 
 /// Spare arrays for reordering the store, one per element type (kept between ticks).
@@ -75,6 +94,16 @@ struct Reorder {
     mats: Vec<super::material::MaterialId>,
 }
 
+/// Per-material constants of the body copy, looked up by material id (a fixed array: no
+/// `Material` struct walk per particle).
+#[derive(Clone, Copy, Default)]
+struct MatBody {
+    radius: f32,
+    reach: f32,
+    interactor: bool,
+    rigid: bool,
+}
+
 fn permute<T: Copy + Send + Sync + Default>(
     par: Parallelism,
     data: &mut Vec<T>,
@@ -85,36 +114,44 @@ fn permute<T: Copy + Send + Sync + Default>(
     spare.resize(data.len(), T::default());
     let src: &[T] = data;
     for_chunks(par, spare.as_mut_slice(), |s, out: &mut [T]| {
-        for (k, o) in out.iter_mut().enumerate() {
-            *o = src[perm[s + k] as usize];
+        for (o, &i) in out.iter_mut().zip(&perm[s..]) {
+            *o = src[i as usize];
         }
     });
     std::mem::swap(data, spare);
 }
 
 impl Grid {
-    /// The three neighbour rows of sorted index `k`, as index ranges (empty outside the grid).
+    /// The candidate ranges of sorted index `k`: the row above, its own row left of `k`, its
+    /// own row right of `k`, and the row below (empty outside the grid). Splitting the own
+    /// row around `k` keeps the self-pair out without a test per candidate.
     #[inline]
-    pub fn rows(&self, k: usize) -> [(usize, usize); 3] {
-        let key = self.skey[k] as usize;
-        let (cx, cy) = (key % self.gw, key / self.gw);
-        let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(self.gw - 1));
-        let row = |y: isize| {
-            if y < 0 || y as usize >= self.gh {
-                return (0, 0);
-            }
-            let base = y as usize * self.gw;
-            (self.start[base + x0] as usize, self.start[base + x1 + 1] as usize)
-        };
-        [row(cy as isize - 1), row(cy as isize), row(cy as isize + 1)]
+    pub fn neighbours(&self, k: usize) -> [(usize, usize); 4] {
+        self.neighbours_cached(k, &mut RowCache::default())
     }
 
-    /// Cell of `p` (clamped onto the grid; NaN casts to 0).
-    fn key_of(cell: f32, gw: usize, gh: usize, p: Vec2) -> u32 {
-        let inv = 1.0 / cell;
-        let cx = ((p.x * inv) as isize).clamp(0, gw as isize - 1) as usize;
-        let cy = ((p.y * inv) as isize).clamp(0, gh as isize - 1) as usize;
-        (cy * gw + cx) as u32
+    /// `neighbours` for a run of consecutive sorted indices: the three rows of a cell are
+    /// looked up once per cell, not once per particle (about 2.6 particles share one).
+    #[inline]
+    pub fn neighbours_cached(&self, k: usize, cache: &mut RowCache) -> [(usize, usize); 4] {
+        let key = self.skey[k];
+        if cache.key != Some(key) {
+            *cache = RowCache { key: Some(key), rows: self.cell_rows(key as usize) };
+        }
+        let [up, (a, b), down] = cache.rows;
+        [up, (a, k), (k + 1, b), down]
+    }
+
+    fn cell_rows(&self, key: usize) -> [(usize, usize); 3] {
+        let (cx, cy) = (key % self.gw, key / self.gw);
+        let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(self.gw - 1));
+        let row = |y: usize| {
+            let base = y * self.gw;
+            (self.start[base + x0] as usize, self.start[base + x1 + 1] as usize)
+        };
+        let up = if cy > 0 { row(cy - 1) } else { (0, 0) };
+        let down = if cy + 1 < self.gh { row(cy + 1) } else { (0, 0) };
+        [up, row(cy), down]
     }
 
     /// Sorts `p` by cell; with `reorder`, moves the particle arrays into cell order.
@@ -124,10 +161,14 @@ impl Grid {
         self.gw = ((input.width / self.cell).ceil() as usize).max(1);
         self.gh = ((input.height / self.cell).ceil() as usize).max(1);
         self.keys.resize(n, 0);
-        let (cell, gw, gh, pos) = (self.cell, self.gw, self.gh, &p.pos);
+        let (inv_cell, gw, gh, pos) = (1.0 / self.cell, self.gw, self.gh, &p.pos);
+        let (xmax, ymax) = (gw as isize - 1, gh as isize - 1);
         for_chunks(input.par, self.keys.as_mut_slice(), |s, out: &mut [u32]| {
-            for (k, o) in out.iter_mut().enumerate() {
-                *o = Self::key_of(cell, gw, gh, pos[s + k]);
+            for (o, q) in out.iter_mut().zip(&pos[s..]) {
+                // Clamped onto the grid; NaN casts to 0.
+                let cx = ((q.x * inv_cell) as isize).clamp(0, xmax) as usize;
+                let cy = ((q.y * inv_cell) as isize).clamp(0, ymax) as usize;
+                *o = (cy * gw + cx) as u32;
             }
         });
         self.counting_sort(n);
@@ -152,11 +193,11 @@ impl Grid {
         self.perm.resize(n, 0);
         self.inv.resize(n, 0);
         self.skey.resize(n, 0);
-        for (i, &c) in self.keys.iter().enumerate() {
+        for (i, (&c, inv)) in self.keys.iter().zip(self.inv.iter_mut()).enumerate() {
             let k = self.cursor[c as usize];
             self.cursor[c as usize] += 1;
             self.perm[k as usize] = i as u32;
-            self.inv[i] = k;
+            *inv = k;
             self.skey[k as usize] = c;
         }
     }
@@ -185,35 +226,42 @@ impl Grid {
     }
 
     fn fill_bodies(&mut self, p: &Particles, input: &GridInput) {
-        self.bodies.resize(p.len(), Body::default());
+        let n = p.len();
+        self.hot.resize(n, Hot::default());
+        self.cold.resize(n, Cold::default());
+        self.temp.resize(n, 0.0);
+        let mut mats = [MatBody::default(); MAX_MATERIALS];
+        for (id, m) in input.table.iter() {
+            mats[id.index()] = MatBody {
+                radius: m.radius,
+                reach: m.radius * (1.0 + input.bias_max),
+                interactor: m.phase == Phase::Interactor,
+                rigid: m.rigid,
+            };
+        }
         let perm = &self.perm;
         let t = input.interactor_t;
-        for_chunks(input.par, self.bodies.as_mut_slice(), |s, out: &mut [Body]| {
-            for (k, o) in out.iter_mut().enumerate() {
-                let i = perm[s + k] as usize;
-                let m = input.table.get(p.material[i]);
-                let (mut pos, mut vel) = (p.pos[i], p.vel[i]);
-                let interactor = m.phase == Phase::Interactor;
-                if interactor {
+        let inv_substeps = 1.0 / input.substeps as f32;
+        let out = (self.hot.as_mut_slice(), (self.cold.as_mut_slice(), self.temp.as_mut_slice()));
+        type Chunk<'c> = (&'c mut [Hot], (&'c mut [Cold], &'c mut [f32]));
+        for_chunks(input.par, out, |s, (hot, (cold, temp)): Chunk| {
+            for (k, &i) in perm[s..s + hot.len()].iter().enumerate() {
+                let i = i as usize;
+                let mat = p.material[i].0;
+                let m = mats[mat as usize % MAX_MATERIALS];
+                let (mut pos, mut vel, bias) = (p.pos[i], p.vel[i], p.bias[i]);
+                if m.interactor {
                     // Interactors sweep this tick's move (`vel`) over the substeps.
-                    pos = p.pos[i] - p.vel[i] * (1.0 - t);
-                    vel /= input.substeps as f32;
+                    pos -= vel * (1.0 - t);
+                    vel *= inv_substeps;
                 } else if m.rigid {
                     vel = Vec2::ZERO;
                 }
-                let core = m.radius + if interactor { p.bias[i] } else { 0.0 };
-                let reach = if interactor { core } else { m.radius * (1.0 + input.bias_max) };
-                *o = Body {
-                    pos,
-                    vel,
-                    radius: m.radius + p.bias[i],
-                    core,
-                    reach,
-                    temp: p.temperature[i],
-                    id: p.handle[i],
-                    mat: p.material[i].0,
-                    pinned: m.rigid,
-                };
+                let core = m.radius + if m.interactor { bias } else { 0.0 };
+                let reach = if m.interactor { core } else { m.reach };
+                hot[k] = Hot { x: pos.x, y: pos.y, radius: m.radius + bias, reach };
+                cold[k] = Cold { vel, core, id: p.handle[i], mat, pinned: m.rigid };
+                temp[k] = p.temperature[i];
             }
         });
     }

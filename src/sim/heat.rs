@@ -9,8 +9,9 @@
 
 use super::config::Parallelism;
 use super::contact::ContactOut;
-use super::grid::Grid;
-use super::material::MaterialTable;
+use super::grid::{Grid, Hot};
+use super::halfshell::{self, PairKernel};
+use super::material::{MAX_MATERIALS, MaterialId, MaterialTable};
 use super::par::for_chunks;
 use super::store::Particles;
 
@@ -27,6 +28,85 @@ pub struct Heat {
     scale: Vec<f32>,
     /// Energy received this substep.
     gain: Vec<f32>,
+    /// Exchange sums (per dt) while the blocks run.
+    sums: Vec<f64>,
+    /// `kappa[a][b]`: the conductance of material a against b.
+    kappa: Vec<[f32; MAX_MATERIALS]>,
+}
+
+/// Per-material constants of the heat stage, by material id.
+#[derive(Clone, Copy, Default)]
+struct MatHeat {
+    /// Mass x heat capacity.
+    capacity: f32,
+    /// Fraction of the excess over ambient lost this substep (0: none).
+    cooling: f32,
+}
+
+/// The pairwise exchange as a half-shell kernel (halfshell.rs): each pair's
+/// `k_ij w_ij (T_j - T_i) min(s_i, s_j)` (per dt) is computed once, and the other side takes
+/// exactly its negative; sums in f64, so a particle's total does not depend on the order its
+/// pairs arrive in.
+struct Exchange<'g> {
+    grid: &'g Grid,
+    scale: &'g [f32],
+    kappa: &'g [[f32; MAX_MATERIALS]],
+}
+
+/// A particle as the exchange kernel sees it.
+struct Me<'g> {
+    hot: Hot,
+    temp: f32,
+    scale: f32,
+    kappa: &'g [f32; MAX_MATERIALS],
+}
+
+impl<'g> PairKernel for Exchange<'g> {
+    type Acc = f64;
+    type Me = Me<'g>;
+    type Hit = f32;
+
+    #[inline(always)]
+    fn me(&self, k: usize) -> Me<'g> {
+        let g = self.grid;
+        Me {
+            hot: g.hot[k],
+            temp: g.temp[k],
+            scale: self.scale[k],
+            kappa: &self.kappa[g.cold[k].mat as usize],
+        }
+    }
+
+    #[inline(always)]
+    fn pair(&self, me: &Me<'g>, j: usize, h: &Hot) -> Option<f32> {
+        let reach = me.hot.reach + h.reach;
+        let (dx, dy) = (me.hot.x - h.x, me.hot.y - h.y);
+        let d2 = dx * dx + dy * dy;
+        if d2 >= reach * reach {
+            return None;
+        }
+        let kappa = me.kappa[self.grid.cold[j].mat as usize % MAX_MATERIALS];
+        if kappa == 0.0 {
+            return None;
+        }
+        let w = 1.0 - d2.sqrt() / reach;
+        Some(kappa * w * (self.grid.temp[j] - me.temp) * me.scale.min(self.scale[j]))
+    }
+
+    #[inline(always)]
+    fn mine(&self, _: &Me<'g>, acc: &mut f64, q: &f32) {
+        *acc += *q as f64;
+    }
+
+    #[inline(always)]
+    fn theirs(&self, _: &Me<'g>, acc: &mut f64, q: &f32) {
+        *acc -= *q as f64;
+    }
+
+    #[inline(always)]
+    fn merge(&self, acc: &mut f64, mine: f64) {
+        *acc += mine;
+    }
 }
 
 impl Heat {
@@ -38,44 +118,39 @@ impl Heat {
         p: &mut Particles,
         hp: &HeatParams,
     ) {
-        let bodies = &grid.bodies;
-        let n = bodies.len();
+        let n = grid.hot.len();
         self.scale.resize(n, 1.0);
         self.gain.resize(n, 0.0);
         let dt = hp.dt;
+        let mut mats = [MatHeat::default(); MAX_MATERIALS];
+        for (id, m) in table.iter() {
+            let cooling = if m.ambient_cooling > 0.0 { (m.ambient_cooling * dt).min(1.0) } else { 0.0 };
+            mats[id.index()] = MatHeat { capacity: m.mass * m.heat_capacity, cooling };
+        }
+        let (cold, temps) = (&grid.cold, &grid.temp);
         for_chunks(hp.par, self.scale.as_mut_slice(), |s, out: &mut [f32]| {
             for (k, o) in out.iter_mut().enumerate() {
-                let m = table.get(super::material::MaterialId(bodies[s + k].mat));
+                let cap = mats[cold[s + k].mat as usize % MAX_MATERIALS].capacity;
                 let load = dt * contacts[s + k].conduct;
-                let cap = m.mass * m.heat_capacity;
                 *o = if load > cap { cap / load } else { 1.0 };
             }
         });
-        let scale = &self.scale;
-        let n_mat = table.len();
+        self.kappa.resize(table.len(), [0.0; MAX_MATERIALS]);
+        for (a, row) in self.kappa.iter_mut().enumerate() {
+            for (b, k) in row.iter_mut().enumerate().take(table.len()) {
+                *k = table.conductance(MaterialId(a as u8), MaterialId(b as u8));
+            }
+        }
+        self.sums.resize(n, 0.0);
+        let kernel = Exchange { grid, scale: &self.scale, kappa: &self.kappa };
+        halfshell::run(grid, hp.par, &kernel, &mut self.sums);
+        let sums = &self.sums;
         for_chunks(hp.par, self.gain.as_mut_slice(), |s, out: &mut [f32]| {
-            for (kk, o) in out.iter_mut().enumerate() {
-                let k = s + kk;
-                let bi = bodies[k];
-                let mut q = 0.0f32;
-                if contacts[k].conduct > 0.0 {
-                    for (a, b) in grid.rows(k) {
-                        for (j, bj) in bodies[a..b].iter().enumerate() {
-                            let reach = bi.reach + bj.reach;
-                            let d2 = (bi.pos - bj.pos).length_squared();
-                            if a + j == k || d2 >= reach * reach {
-                                continue;
-                            }
-                            let kappa = table.conductance[bi.mat as usize * n_mat + bj.mat as usize];
-                            let w = 1.0 - d2.sqrt() / reach;
-                            q += kappa * w * (bj.temp - bi.temp) * dt * scale[k].min(scale[a + j]);
-                        }
-                    }
-                }
-                let m = table.get(super::material::MaterialId(bi.mat));
-                if m.ambient_cooling > 0.0 {
-                    let rate = (m.ambient_cooling * dt).min(1.0);
-                    q -= rate * m.mass * m.heat_capacity * (bi.temp - hp.ambient);
+            for (k, o) in (s..).zip(out.iter_mut()) {
+                let mut q = sums[k] as f32 * dt;
+                let m = mats[cold[k].mat as usize % MAX_MATERIALS];
+                if m.cooling > 0.0 {
+                    q -= m.cooling * m.capacity * (temps[k] - hp.ambient);
                 }
                 *o = q;
             }

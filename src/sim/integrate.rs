@@ -13,7 +13,7 @@
 
 use super::config::{Parallelism, SimConfig};
 use super::contact::ContactOut;
-use super::material::MaterialTable;
+use super::material::{MAX_MATERIALS, MaterialTable};
 use super::par::for_chunks;
 use super::store::Particles;
 use crate::field::SignedField;
@@ -75,11 +75,13 @@ impl WallHits {
 /// wall, so no push-out can be needed (one read instead of a push-out query).
 #[inline]
 fn clear_of_walls(field: &SignedField, x: Vec2, radius: f32) -> bool {
-    let (px, py) = (x.x.floor(), x.y.floor());
-    if !(px >= 0.0 && py >= 0.0 && px < field.width() as f32 && py < field.height() as f32) {
+    if !(x.x >= 0.0 && x.y >= 0.0) {
         return false;
     }
-    field.distance_at(px as u32, py as u32) < -(radius + 1.5)
+    // Truncation is the floor for non-negative x (and a cast, where `floor` is a libm call on
+    // baseline x86-64); `as` saturates, so huge values land outside the map below.
+    let (px, py) = (x.x as u32, x.y as u32);
+    px < field.width() && py < field.height() && field.distance_at(px, py) < -(radius + 1.5)
 }
 
 /// Moves `x` out of the walls; returns the new position and the walls touched.
@@ -109,6 +111,23 @@ pub fn clamp_len(v: Vec2, max: f32) -> Vec2 {
     if l2 > max * max { v * (max / l2.sqrt()) } else { v }
 }
 
+/// Per-material constants of one substep, by material id (a fixed array: the loop reads a few
+/// floats instead of walking a `Material`).
+#[derive(Clone, Copy, Default)]
+struct MatStep {
+    rigid: bool,
+    radius: f32,
+    /// Velocity factor: the Verlet dt ratio times the drag.
+    carry: f32,
+    /// Gravity displacement of this substep.
+    fall: Vec2,
+    /// Largest displacement per substep (px).
+    max_step: f32,
+    wall_friction: f32,
+    /// Largest radius bias (px).
+    bias_cap: f32,
+}
+
 pub fn run(
     p: &mut Particles,
     inv: &[u32],
@@ -119,36 +138,54 @@ pub fn run(
     let (dt, dt_prev, cfg) = (ip.dt, ip.dt_prev, ip.config);
     let ratio = dt / dt_prev;
     let accel_factor = dt * (dt + dt_prev) * 0.5;
+    let inv_dt = 1.0 / dt;
+    let mut consts = [MatStep::default(); MAX_MATERIALS];
+    for (id, m) in table.iter() {
+        consts[id.index()] = MatStep {
+            rigid: m.rigid,
+            radius: m.radius,
+            carry: ratio * (1.0 - m.drag * dt).max(0.0),
+            fall: cfg.gravity * m.gravity_scale * accel_factor,
+            max_step: cfg.max_step * m.radius,
+            wall_friction: m.wall_friction,
+            bias_cap: cfg.bias_max * m.radius,
+        };
+    }
+    let (expand, contract) = ((cfg.bias_expand * dt).min(1.0), (cfg.bias_contract * dt).min(1.0));
     let mats = &p.material;
     let data =
         (p.pos.as_mut_slice(), (p.vel.as_mut_slice(), (p.bias.as_mut_slice(), p.impact.as_mut_slice())));
     type Chunk<'c> = (&'c mut [Vec2], (&'c mut [Vec2], (&'c mut [f32], &'c mut [f32])));
     for_chunks(ip.par, data, |s, (pos, (vel, (bias, impact))): Chunk| {
+        let (mats, inv) = (&mats[s..s + pos.len()], &inv[s..s + pos.len()]);
         for k in 0..pos.len() {
-            let m = table.get(mats[s + k]);
+            let m = consts[mats[k].index() % MAX_MATERIALS];
             if m.rigid {
                 continue;
             }
-            let c = contacts[inv[s + k] as usize];
+            let c = contacts[inv[k] as usize];
             let x = pos[k];
-            let drag = (1.0 - m.drag * dt).max(0.0);
-            let gravity = cfg.gravity * m.gravity_scale;
-            let free = vel[k] * (ratio * drag) + gravity * accel_factor;
-            let max_step = cfg.max_step * m.radius;
-            let disp = clamp_len(free + c.accel * accel_factor, max_step);
-            let (xn, wall) = resolve_walls(ip.field, x + disp, m.radius);
-            // After a push-out the velocity is the realised displacement (a blocked particle
-            // stops), less any bounce the correction added; without a wall it is the
-            // displacement as computed (re-deriving it from two rounded positions would bring
-            // back the cancellation error).
-            let v = if wall.any() { wall.respond(xn - x, disp, m.wall_friction) } else { disp };
-            let v = clamp_len(v, max_step);
-            pos[k] = xn;
+            let free = vel[k] * m.carry + m.fall;
+            let disp = clamp_len(free + c.accel * accel_factor, m.max_step);
+            let v = if clear_of_walls(ip.field, x + disp, m.radius) {
+                // No wall within reach: the velocity is the displacement as computed
+                // (re-deriving it from two rounded positions would bring back the
+                // cancellation error).
+                pos[k] = x + disp;
+                disp
+            } else {
+                let (xn, wall) = resolve_walls(ip.field, x + disp, m.radius);
+                pos[k] = xn;
+                // After a push-out the velocity is the realised displacement (a blocked
+                // particle stops), less any bounce the correction added.
+                let v = if wall.any() { wall.respond(xn - x, disp, m.wall_friction) } else { disp };
+                clamp_len(v, m.max_step)
+            };
             vel[k] = v;
-            impact[k] = impact[k].max((v - free).length() / dt);
-            let target = (cfg.bias_gain * c.ingress).clamp(0.0, cfg.bias_max * m.radius);
-            let rate = if target > bias[k] { cfg.bias_expand } else { cfg.bias_contract };
-            bias[k] += (rate * dt).min(1.0) * (target - bias[k]);
+            impact[k] = impact[k].max((v - free).length() * inv_dt);
+            let target = (cfg.bias_gain * c.ingress).clamp(0.0, m.bias_cap);
+            let rate = if target > bias[k] { expand } else { contract };
+            bias[k] += rate * (target - bias[k]);
         }
     });
 }

@@ -9,6 +9,7 @@
 use super::grid::Grid;
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable, Phase};
 use super::store::{Handle, Particles};
+use glam::Vec2;
 
 /// Particles of one material touching an interactor.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -77,24 +78,23 @@ impl Interactors {
 
     /// Adds this substep's contacts of every interactor.
     pub fn record(&mut self, p: &Particles, grid: &Grid, table: &MaterialTable, dt: f32) {
-        let bodies = &grid.bodies;
         for (index, acc) in &mut self.list {
             let k = grid.inv[p.handles.slot_of_index(*index)] as usize;
-            let bi = bodies[k];
-            let own = table.get(MaterialId(bi.mat));
+            let hi = grid.hot[k];
+            let own = table.get(MaterialId(grid.cold[k].mat));
             let mut counts = [0u32; MAX_MATERIALS];
-            for (a, b) in grid.rows(k) {
-                for (j, bj) in bodies[a..b].iter().enumerate() {
-                    let other = table.get(MaterialId(bj.mat));
-                    let d = bi.pos.distance(bj.pos);
-                    if a + j == k || other.phase == Phase::Interactor || d >= bi.radius + bj.radius {
+            for (a, b) in grid.neighbours(k) {
+                for ((h, c), &tj) in grid.hot[a..b].iter().zip(&grid.cold[a..b]).zip(&grid.temp[a..b]) {
+                    let other = table.get(MaterialId(c.mat));
+                    let d = Vec2::new(h.x - hi.x, h.y - hi.y).length();
+                    if other.phase == Phase::Interactor || d >= hi.radius + h.radius {
                         continue;
                     }
-                    counts[bj.mat as usize] += 1;
+                    counts[c.mat as usize] += 1;
                     let (ka, kb) = (own.conductivity, other.conductivity);
                     if ka > 0.0 && kb > 0.0 {
-                        let w = 1.0 - d / (bi.reach + bj.reach);
-                        acc.heat += 2.0 * ka * kb / (ka + kb) * w * (bj.temp - own.temperature) * dt;
+                        let w = 1.0 - d / (hi.reach + h.reach);
+                        acc.heat += 2.0 * ka * kb / (ka + kb) * w * (tj - own.temperature) * dt;
                     }
                 }
             }

@@ -11,6 +11,7 @@ pub mod config;
 mod contact;
 pub mod events;
 mod grid;
+mod halfshell;
 mod hash;
 mod heat;
 mod integrate;

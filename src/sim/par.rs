@@ -2,6 +2,8 @@
 //! switch (`Parallelism`). Each chunk gets its start index and its own disjoint slices, so a
 //! stage can only write its own particles' slots (gather, DESIGN.md "Determinism"); the chunk
 //! boundaries do not depend on the thread count, and no floats are reduced across chunks.
+//! `for_blocks` is the same with a block size the stage picks, for stages whose sums depend on
+//! where blocks end (contact.rs).
 
 use super::config::Parallelism;
 
@@ -35,19 +37,30 @@ impl<A: Split, B: Split> Split for (A, B) {
 
 /// Calls `f(start, chunk)` for consecutive chunks of `chunk` elements (the last may be short).
 pub fn for_chunks<S: Split, F: Fn(usize, S) + Sync>(par: Parallelism, data: S, f: F) {
+    let chunk = match par {
+        Parallelism::Serial => Parallelism::DEFAULT_CHUNK,
+        Parallelism::Rayon { chunk } => chunk,
+    };
+    for_blocks(par, chunk, data, f);
+}
+
+/// `for_chunks` with a block size the stage chooses (the same in both modes): for stages whose
+/// result depends on where the blocks end (contact sums pairs inside a block once), so serial
+/// and parallel runs and every thread count see the same blocks.
+pub fn for_blocks<S: Split, F: Fn(usize, S) + Sync>(par: Parallelism, block: usize, data: S, f: F) {
+    let block = block.max(1);
     match par {
         Parallelism::Serial => {
             let (mut rest, mut start) = (data, 0);
-            let chunk = Parallelism::DEFAULT_CHUNK;
-            while rest.len() > chunk {
-                let (head, tail) = rest.split(chunk);
+            while rest.len() > block {
+                let (head, tail) = rest.split(block);
                 f(start, head);
-                start += chunk;
+                start += block;
                 rest = tail;
             }
             f(start, rest);
         }
-        Parallelism::Rayon { chunk } => split_join(0, data, chunk.max(1), &f),
+        Parallelism::Rayon { .. } => split_join(0, data, block, &f),
     }
 }
 

@@ -9,7 +9,7 @@ use super::contact::ContactParams;
 use super::grid::GridInput;
 use super::heat::HeatParams;
 use super::integrate::{self, IntegrateParams};
-use super::material::Phase;
+use super::material::{MAX_MATERIALS, Phase};
 use super::react::ReactParams;
 use super::stage::Stage;
 use super::world::ParticleWorld;
@@ -27,7 +27,8 @@ impl ParticleWorld {
         self.begin_tick();
         let substeps = self.config.substeps.max(1);
         let dt = tick_dt / substeps as f32;
-        let (heat, react) = (self.needs_heat(), self.react_plan(dt));
+        let heat = self.needs_heat();
+        let react = self.react_plan(dt, heat);
         for s in 0..substeps {
             self.timed(Stage::Grid, |w| w.grid_pass(s, substeps));
             self.timed(Stage::Contact, |w| w.contact_pass(dt, heat));
@@ -71,21 +72,26 @@ impl ParticleWorld {
         if !self.present().any(|m| m.conductivity > 0.0 && m.phase != Phase::Interactor) {
             return false;
         }
-        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-        for (t, m) in self.particles.temperature.iter().zip(&self.particles.material) {
-            if self.table.get(*m).phase != Phase::Interactor {
-                lo = lo.min(*t);
-                hi = hi.max(*t);
-            }
+        // Any temperature unlike the first non-interactor's is a spread (one pass that stops
+        // early, instead of a min/max over every particle).
+        let mut interactor = [false; MAX_MATERIALS];
+        for (id, m) in self.table.iter() {
+            interactor[id.index()] = m.phase == Phase::Interactor;
         }
-        hi > lo
+        let p = &self.particles;
+        let mut temps =
+            p.temperature.iter().zip(&p.material).filter(|(_, m)| !interactor[m.index() % MAX_MATERIALS]);
+        match temps.next() {
+            Some((t0, _)) => temps.any(|(t, _)| t != t0),
+            None => false,
+        }
     }
 
-    fn react_plan(&self, dt: f32) -> ReactParams {
+    fn react_plan(&self, dt: f32, heat: bool) -> ReactParams {
         let present = |id: super::MaterialId| self.counts[id.index()] > 0;
         ReactParams {
             dt,
-            phases: self.thermal_dirty || self.needs_heat(),
+            phases: self.thermal_dirty || heat,
             reactions: self.table.reactions().iter().any(|r| present(r.a) && present(r.b)),
             lifetimes: self.present().any(|m| m.lifetime.is_some()),
             explosives: self.present().any(|m| m.explosive.is_some()),

@@ -1,0 +1,86 @@
+//! Half-shell pair traversal shared by the contact and heat stages (the seed's "same algorithm
+//! we use for force of repulsion" for heat; Newton's third law as in molecular dynamics'
+//! half neighbour lists). The particles are cut into fixed blocks of sorted indices whose size
+//! depends on the particle count only (`block_size`). Inside a block every pair is visited once
+//! and both sides take their share; a pair across a block boundary is visited by each block for
+//! its own particle. A block writes only its own slots, so between blocks this is a gather, and
+//! because the blocks never depend on the thread count, neither does any sum. Kernels sum their
+//! floats in f64 where the order of arrival would otherwise show in the last bits.
+
+use super::config::Parallelism;
+use super::grid::{Grid, Hot, RowCache};
+use super::par::for_blocks;
+
+/// Particles per block: a sixteenth of them, so that threads have blocks to share (small
+/// scenes too), but at least 1,024, several cell rows, so that most pairs are inside one block
+/// (a pair across a boundary costs twice).
+fn block_size(n: usize) -> usize {
+    (n / 16).clamp(1024, 32_768)
+}
+
+/// A pairwise stage: what it reads of one particle, what a pair gives, how it accumulates.
+pub trait PairKernel: Sync {
+    /// Per-particle accumulator (what the stage sums).
+    type Acc: Copy + Default + Send;
+    /// What the kernel reads of the particle whose pairs are visited.
+    type Me;
+    /// What one interacting pair gives.
+    type Hit;
+    fn me(&self, k: usize) -> Self::Me;
+    /// The pair of `me` with sorted index `j` (its `Hot` given); `None` if they do not interact.
+    fn pair(&self, me: &Self::Me, j: usize, h: &Hot) -> Option<Self::Hit>;
+    /// Adds the hit to `me`'s side.
+    fn mine(&self, me: &Self::Me, acc: &mut Self::Acc, hit: &Self::Hit);
+    /// Adds the hit to the other side (the reaction).
+    fn theirs(&self, me: &Self::Me, acc: &mut Self::Acc, hit: &Self::Hit);
+    /// Merges `me`'s own sum into what earlier particles of the block gave it.
+    fn merge(&self, acc: &mut Self::Acc, mine: Self::Acc);
+}
+
+/// Visits the pairs of `lo..hi` with `me`; with `SYM` the other side (inside the block whose
+/// accumulators `out` start at sorted index `s`) gets its share too.
+#[inline(always)]
+fn visit<K: PairKernel, const SYM: bool>(
+    kernel: &K,
+    g: &Grid,
+    me: &K::Me,
+    (lo, hi): (usize, usize),
+    mine: &mut K::Acc,
+    out: &mut [K::Acc],
+    s: usize,
+) {
+    if lo >= hi {
+        return;
+    }
+    for (j, h) in (lo..).zip(&g.hot[lo..hi]) {
+        if let Some(hit) = kernel.pair(me, j, h) {
+            kernel.mine(me, mine, &hit);
+            if SYM {
+                kernel.theirs(me, &mut out[j - s], &hit);
+            }
+        }
+    }
+}
+
+/// Runs `kernel` over every pair within the grid's neighbour rows; `acc[k]` ends as the sum of
+/// sorted index `k`'s pairs.
+pub fn run<K: PairKernel>(g: &Grid, par: Parallelism, kernel: &K, acc: &mut [K::Acc]) {
+    for_blocks(par, block_size(acc.len()), acc, |s, out: &mut [K::Acc]| {
+        let e = s + out.len();
+        out.fill(K::Acc::default());
+        let mut cache = RowCache::default();
+        for k in s..e {
+            let me = kernel.me(k);
+            let [up, left, right, down] = g.neighbours_cached(k, &mut cache);
+            let mut mine = K::Acc::default();
+            // Lower indices inside the block were paired with `k` when they were `me`.
+            visit::<K, false>(kernel, g, &me, (up.0, up.1.min(s)), &mut mine, out, s);
+            visit::<K, false>(kernel, g, &me, (left.0, left.1.min(s)), &mut mine, out, s);
+            visit::<K, true>(kernel, g, &me, (right.0, right.1.min(e)), &mut mine, out, s);
+            visit::<K, false>(kernel, g, &me, (right.0.max(e), right.1), &mut mine, out, s);
+            visit::<K, true>(kernel, g, &me, (down.0, down.1.min(e)), &mut mine, out, s);
+            visit::<K, false>(kernel, g, &me, (down.0.max(e), down.1), &mut mine, out, s);
+            kernel.merge(&mut out[k - s], mine);
+        }
+    });
+}
