@@ -28,7 +28,7 @@ pub struct RenderBenchRow {
     pub frames: u32,
     /// Pass name, or "total" for the sum over passes.
     pub pass: &'static str,
-    pub mean_ms: f64,
+    pub median_ms: f64,
     pub min_ms: f64,
     pub max_ms: f64,
     pub timing: TimingMode,
@@ -70,12 +70,12 @@ pub fn scene(name: &str, size: [u32; 2], n: usize) -> SyntheticScene {
     s
 }
 
+/// Median, minimum and maximum: the median, because a shared machine's outliers are one-sided.
 fn stats(samples: &[f64]) -> (f64, f64, f64) {
-    let n = samples.len().max(1) as f64;
-    let mean = samples.iter().sum::<f64>() / n;
-    let min = samples.iter().cloned().fold(f64::INFINITY, f64::min);
-    let max = samples.iter().cloned().fold(0.0, f64::max);
-    (mean, if min.is_finite() { min } else { 0.0 }, max)
+    let mut sorted = samples.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+    (median, sorted.first().copied().unwrap_or(0.0), sorted.last().copied().unwrap_or(0.0))
 }
 
 /// Renders `frames` timed frames (after one untimed warm-up) of every scene at every size.
@@ -108,7 +108,7 @@ pub fn run(frames: u32, sizes: &[[u32; 2]]) -> Result<Vec<RenderBenchRow>, Rende
             }
             per_pass.push(("total", totals));
             for (pass, samples) in per_pass {
-                let (mean_ms, min_ms, max_ms) = stats(&samples);
+                let (median_ms, min_ms, max_ms) = stats(&samples);
                 rows.push(RenderBenchRow {
                     scene: name,
                     width: size[0],
@@ -116,7 +116,7 @@ pub fn run(frames: u32, sizes: &[[u32; 2]]) -> Result<Vec<RenderBenchRow>, Rende
                     particles: s.len(),
                     frames,
                     pass,
-                    mean_ms,
+                    median_ms,
                     min_ms,
                     max_ms,
                     timing: mode,
@@ -131,12 +131,12 @@ pub fn run(frames: u32, sizes: &[[u32; 2]]) -> Result<Vec<RenderBenchRow>, Rende
 /// The rows as a markdown table.
 pub fn markdown(rows: &[RenderBenchRow]) -> String {
     let mut out = String::from(
-        "| scene | size | particles | pass | mean ms | min ms | max ms | timing |\n|---|---|---|---|---|---|---|---|\n",
+        "| scene | size | particles | pass | median ms | min ms | max ms | timing |\n|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         out.push_str(&format!(
             "| {} | {}x{} | {} | {} | {:.3} | {:.3} | {:.3} | {:?} |\n",
-            r.scene, r.width, r.height, r.particles, r.pass, r.mean_ms, r.min_ms, r.max_ms, r.timing
+            r.scene, r.width, r.height, r.particles, r.pass, r.median_ms, r.min_ms, r.max_ms, r.timing
         ));
     }
     out
@@ -159,7 +159,7 @@ mod tests {
 
     #[test]
     fn stats_and_table_format() {
-        assert_eq!(stats(&[1.0, 3.0]), (2.0, 1.0, 3.0));
+        assert_eq!(stats(&[9.0, 1.0, 3.0]), (3.0, 1.0, 9.0), "the median, not the mean (4.33)");
         assert_eq!(stats(&[]), (0.0, 0.0, 0.0));
         let row = RenderBenchRow {
             scene: "cave",
@@ -168,7 +168,7 @@ mod tests {
             particles: 3,
             frames: 1,
             pass: "total",
-            mean_ms: 1.0,
+            median_ms: 1.0,
             min_ms: 0.5,
             max_ms: 1.5,
             timing: TimingMode::CpuSubmitPoll,
