@@ -27,15 +27,16 @@
 
 use rayon::prelude::*;
 
+use super::bounded_rows::{self, BoundedScratch};
 use super::signed::{NO_NEAR, SignedField, effective_clamp, pack, signed_value};
 use super::wallmap::{Rect, WallMap};
 
 /// Columns per column-pass task (and per contiguous chunk of the column buffer).
-const STRIP: usize = 64;
+pub(super) const STRIP: usize = 64;
 /// Rows per row-pass task.
 const BLOCK_ROWS: usize = 8;
 /// Column-pass entry for "no opposite pixel in this column within the clamp".
-const NONE16: u16 = u16::MAX;
+pub(super) const NONE16: u16 = u16::MAX;
 /// Row sentinels for "none above/below": farther than any distance and any clamp (<= 8192)
 /// on a MAX_SIDE map, and still inside i16 after subtracting a row.
 const FAR_ABOVE: i16 = -20000;
@@ -67,6 +68,8 @@ struct RowScratch {
     pts: Vec<[i64; 2]>,
     hg: Vec<i32>,
     hn: Vec<u32>,
+    /// The row stage for small clamps (`bounded_rows.rs`).
+    bounded: BoundedScratch,
 }
 
 impl Meijster {
@@ -146,9 +149,22 @@ fn transform(
         .zip(rows[..blocks].par_iter_mut())
         .enumerate()
         .for_each(|(block, ((dist, near), sc))| {
-            sc.reserve(ww);
+            // Small clamps: a bounded brute-force row stage beats the envelope on the cave map
+            // (its many short runs per row cost the envelope a hull each); both are exact and
+            // canonical.
+            let bounded = clamp <= bounded_rows::MAX_CLAMP;
+            if bounded {
+                sc.bounded.reserve(ww);
+            } else {
+                sc.reserve(ww);
+            }
             for (r, (dist, near)) in dist.chunks_exact_mut(ww).zip(near.chunks_exact_mut(ww)).enumerate() {
-                row_pass(walls, win, clamp, cols, block * BLOCK_ROWS + r, dist, near, sc);
+                let ly = block * BLOCK_ROWS + r;
+                if bounded {
+                    bounded_rows::row(walls, win, clamp, cols, ly, dist, near, &mut sc.bounded);
+                } else {
+                    row_pass(walls, win, clamp, cols, ly, dist, near, sc);
+                }
             }
         });
 }
@@ -447,6 +463,15 @@ mod tests {
                 clamp,
                 &format!("clamp {clamp}"),
             );
+        }
+        // The default clamp, the largest that `bounded_rows.rs` handles, and the smallest the
+        // envelope handles; thin walls, caves and widths that are not a multiple of a strip.
+        for clamp in [16, 17] {
+            assert_matches_brute_force(&testmaps::random_thin(67, 45, 4), clamp, "thin");
+            assert_matches_brute_force(&testmaps::cave(96, 80, 5), clamp, "cave");
+            assert_matches_brute_force(&testmaps::synthetic(70, 50), clamp, "synthetic");
+            assert_matches_brute_force(&testmaps::random_thin(1, 9, 6), clamp, "one column");
+            assert_matches_brute_force(&testmaps::random_thin(40, 1, 7), clamp, "one row");
         }
     }
 

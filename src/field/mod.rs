@@ -8,6 +8,7 @@
 //! project.
 
 pub mod bench;
+mod bounded_rows;
 pub mod chamfer;
 pub mod compare;
 pub mod dead_reckoning;

@@ -1,0 +1,191 @@
+//! Row stage of the exact signed EDT for small clamps (D <= 16): a brute-force minimum over the
+//! columns within D, in i16 SIMD lanes, instead of Meijster's lower envelope.
+//!
+//! Source: T. Saito, J.-I. Toriwaki, "New algorithms for Euclidean distance transformation of
+//! an n-dimensional digitized picture with applications" (Pattern Recognition 27(11), 1994):
+//! after a column pass giving each pixel's vertical distance g to the nearest seed, the squared
+//! distance is `min over x' of (x - x')^2 + g(x')^2`. Saito and Toriwaki bound that search by
+//! the distances found so far; here the clamp bounds it: a seed within D lies in a column
+//! within D, so only 2D + 1 columns matter, and with D = 16 every candidate fits an i16 key
+//! `(dx^2 + g^2) << 6 | (column offset)` (saturating at i16::MAX, still "beyond D"; SSE2 has
+//! signed 16-bit min and saturating add). One `min` per candidate then finds the smallest squared distance and, among ties, the
+//! smallest column, i.e. the canonical nearest point (the column pass already prefers the upper
+//! row). Columns are visited by growing |dx|, and a block of pixels stops as soon as every
+//! pixel's best is below the next dx^2 (Saito–Toriwaki's pruning, by block so it stays SIMD):
+//! near walls that is after a few columns. No per-run hull and no divisions. Measured at 1024^2
+//! (BENCH.txt): on the cave map, whose rows split into many short runs, about 7 % fewer
+//! instructions and about 40 % less time than the envelope (fewer mispredicted branches); on
+//! the synthetic map (long runs, big open areas) the envelope is cheaper.
+//!
+//! Signed in one go, like `meijster.rs`: the column pass stores per pixel its nearest opposite
+//! pixel in the column. For the distance to the walls, a wall column contributes g = 0 (the
+//! pixel itself) and a free column its stored g; for the distance to free space the other way
+//! round. With `base` the first and `opp` the stored g (their xor), a pixel's candidate is
+//! `base ^ (opp & kind mask)`: one array pair serves both kinds. Columns outside the window
+//! contribute nothing, except the virtual wall frame where the window touches a map edge.
+
+use super::meijster::{NONE16, STRIP};
+use super::signed::{NO_NEAR, pack, signed_value};
+use super::wallmap::{Rect, WallMap};
+
+/// Largest clamp this stage handles: (D + 1)^2 + D^2 = 545 keys saturate at i16::MAX, which
+/// still reads as beyond D^2 = 256.
+pub(super) const MAX_CLAMP: u32 = 16;
+/// Bits of the key below the squared distance: the column offset 0..=2D (< 64).
+const SHIFT: u32 = 6;
+/// Key for "no opposite pixel within D" (g^2 = 17^2 > D^2 for every D <= 16).
+const FAR_KEY: i16 = (((MAX_CLAMP + 1) * (MAX_CLAMP + 1)) << SHIFT) as i16;
+/// Pixels per block: four SSE2 vectors of i16, kept in registers across all the candidates
+/// (fewer pay more loop overhead per pixel, more stop later and spill).
+const LANES: usize = 32;
+
+/// Per-block scratch (window-local columns; the candidate arrays are padded by D each side and
+/// the row is rounded up to whole blocks).
+#[derive(Debug, Default)]
+pub(super) struct BoundedScratch {
+    /// A column's key term for a free pixel (its distance to walls).
+    base: Vec<i16>,
+    /// Xor of that with the term for a wall pixel: the column's stored g^2 key.
+    opp: Vec<i16>,
+    /// Each column's kind as a mask (-1 wall, 0 free; the frame is wall).
+    kind: Vec<i16>,
+    /// The row of the seed a column offers to a free / a wall pixel: its opposite pixel's if it
+    /// is of the pixel's kind, else this row (the column's own pixel, or the frame's).
+    seed_row: Vec<[i32; 2]>,
+}
+
+impl BoundedScratch {
+    pub(super) fn reserve(&mut self, ww: usize) {
+        let padded = ww.next_multiple_of(LANES) + 2 * MAX_CLAMP as usize;
+        self.base.resize(padded, FAR_KEY);
+        self.opp.resize(padded, 0);
+        self.kind.resize(padded, 0);
+        self.seed_row.resize(padded, [0; 2]);
+    }
+}
+
+/// Row stage for window row `ly` with clamp `clamp` (<= MAX_CLAMP), from the strip-major column
+/// pass `cols` of `meijster.rs`.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn row(
+    walls: &WallMap,
+    win: Rect,
+    clamp: u32,
+    cols: &[u16],
+    ly: usize,
+    dist: &mut [f32],
+    near: &mut [u32],
+    sc: &mut BoundedScratch,
+) {
+    debug_assert!(clamp <= MAX_CLAMP);
+    let (ww, wh, d) = (win.width() as usize, win.height() as usize, clamp as usize);
+    let y = win.y0 as i32 + ly as i32;
+    let row = &walls.bits()[y as usize * walls.width() as usize + win.x0 as usize..][..ww];
+    let padded = ww.next_multiple_of(LANES) + 2 * d;
+    let (base, opp) = (&mut sc.base[..padded], &mut sc.opp[..padded]);
+    let kind = &mut sc.kind[..padded];
+    let seed_row = &mut sc.seed_row[..padded];
+
+    // Candidates: the window's columns (at d + x), then the padding (nothing, or the frame).
+    for x0 in (0..ww).step_by(STRIP) {
+        let n = STRIP.min(ww - x0);
+        // Strip-major: the strip starting at column x0 holds wh rows of STRIP entries.
+        let src = &cols[x0 * wh + ly * STRIP..][..n];
+        let (b, o) = (&mut base[d + x0..][..n], &mut opp[d + x0..][..n]);
+        let k = &mut kind[d + x0..][..n];
+        let sr = &mut seed_row[d + x0..][..n];
+        for i in 0..n {
+            let (ny, wall) = (src[i] as i32 - 1, row[x0 + i]);
+            let g = (ny - y).unsigned_abs() as i16;
+            o[i] = if src[i] == NONE16 { FAR_KEY } else { (g * g) << SHIFT };
+            b[i] = if wall { 0 } else { o[i] };
+            k[i] = -(wall as i16);
+            sr[i] = if wall { [y, ny] } else { [ny, y] };
+        }
+    }
+    for pad in [0..d, d + ww..padded] {
+        base[pad.clone()].fill(FAR_KEY);
+        opp[pad.clone()].fill(0);
+        kind[pad.clone()].fill(0);
+        seed_row[pad].fill([y; 2]);
+    }
+    // The frame is a wall column: distance 0 for free pixels, nothing for wall pixels.
+    for (edge, x) in [(win.x0 == 0, d.wrapping_sub(1)), (win.x1 == walls.width(), d + ww)] {
+        if edge && d > 0 {
+            (base[x], opp[x], kind[x], seed_row[x]) = (0, FAR_KEY, -1, [y; 2]);
+        }
+    }
+
+    let clamp2 = (d * d) as i16;
+    let far = clamp as f32;
+    for x0 in (0..ww).step_by(LANES) {
+        let n = LANES.min(ww - x0);
+        let mask: &[i16; LANES] = kind[d + x0..][..LANES].try_into().unwrap_or(&[0; LANES]);
+        let best = block_minimum(base, opp, x0, d, mask);
+        // Distances branch-free (sqrtps), through a block-sized buffer for the last block.
+        let mut e = [0f32; LANES];
+        for ((e, &key), &m) in e.iter_mut().zip(&best).zip(mask) {
+            let e2 = key >> SHIFT;
+            let v = (e2.min(clamp2) as f32).sqrt();
+            *e = signed_value(m != 0, if e2 <= clamp2 { v } else { far });
+        }
+        dist[x0..x0 + n].copy_from_slice(&e[..n]);
+        // The winning column (padded index) and the row of the seed it offers this pixel's kind:
+        // a table look-up, as the kind comparison would be a data-dependent branch.
+        for ((out, &key), (i, &m)) in near[x0..x0 + n].iter_mut().zip(&best).zip(mask.iter().enumerate()) {
+            let xs = x0 + i + (key & ((1 << SHIFT) - 1)) as usize;
+            let yy = seed_row[xs][(m & 1) as usize];
+            let seed = pack(win.x0 as i32 + xs as i32 - d as i32, yy);
+            *out = if key >> SHIFT > clamp2 { NO_NEAR } else { seed };
+        }
+    }
+}
+
+/// Best key for each pixel x0..x0 + LANES (kind masks in `mask`) over the columns within d,
+/// visited by growing |dx| until no farther column can win.
+#[inline(always)]
+fn block_minimum(base: &[i16], opp: &[i16], x0: usize, d: usize, mask: &[i16; LANES]) -> [i16; LANES] {
+    // Deep inside a wall or a cavern nothing within d can win: no column of the window has an
+    // opposite pixel within d (opp is FAR_KEY only then; padding has 0) and all are of one kind
+    // (base is 0 for wall columns, FAR_KEY for free ones then), so every candidate is FAR_KEY.
+    let span = x0..x0 + LANES + 2 * d;
+    let opp_min = opp[span.clone()].iter().fold(i16::MAX, |m, &o| m.min(o));
+    let (base_min, base_max) =
+        base[span].iter().fold((i16::MAX, i16::MIN), |(lo, hi), &b| (lo.min(b), hi.max(b)));
+    if opp_min == FAR_KEY && base_min == base_max {
+        return [FAR_KEY; LANES];
+    }
+    // Above every key; the column at dx = 0 replaces it (its key never saturates: <= 18512).
+    let mut best = [i16::MAX; LANES];
+    for j in 0..=d {
+        relax(&mut best, base, opp, x0, d - j, j * j, mask);
+        if j > 0 {
+            relax(&mut best, base, opp, x0, d + j, j * j, mask);
+        }
+        // Columns at |dx| > j give at least (j + 1)^2: strictly worse than every best below.
+        let next = (((j + 1) * (j + 1)) << SHIFT) as i16;
+        if best.iter().fold(i16::MIN, |m, &b| m.max(b)) < next {
+            break;
+        }
+    }
+    best
+}
+
+/// Offers column offset `k` (|dx|^2 = `dx2`) to every pixel of the block.
+#[inline(always)]
+fn relax(
+    best: &mut [i16; LANES],
+    base: &[i16],
+    opp: &[i16],
+    x0: usize,
+    k: usize,
+    dx2: usize,
+    mask: &[i16; LANES],
+) {
+    let c = ((dx2 << SHIFT) | k) as i16;
+    let a: &[i16; LANES] = base[x0 + k..][..LANES].try_into().unwrap_or(&[0; LANES]);
+    let o: &[i16; LANES] = opp[x0 + k..][..LANES].try_into().unwrap_or(&[0; LANES]);
+    for i in 0..LANES {
+        best[i] = best[i].min((a[i] ^ (o[i] & mask[i])).saturating_add(c));
+    }
+}
