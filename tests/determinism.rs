@@ -70,3 +70,12 @@ fn pause_freezes_the_state_until_pressed_again() {
     game.step(common::scripted_input(0, 0));
     assert_ne!(game.state_hash(), frozen);
 }
+
+#[test]
+fn the_game_hash_is_the_same_on_1_and_3_threads() {
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
+        pool.install(|| run("02_magma_cave.ron", 300, 0))
+    };
+    assert_eq!(on(1), on(3), "the tick depends on the thread count");
+}
