@@ -80,19 +80,6 @@ pub fn run_emitters(
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::nozzle_width;
-
-    #[test]
-    fn the_nozzle_widens_so_a_fast_rate_keeps_particles_a_diameter_apart() {
-        // 120 particles/s at 60 px/s, 4 px apart: 120 * 16 / 60 = 32 px wide.
-        assert_eq!(nozzle_width(120.0, 60.0, 4.0), 32.0);
-        assert_eq!(nozzle_width(10.0, 300.0, 4.0), 6.0);
-        assert_eq!(nozzle_width(5000.0, 0.0, 4.0), 96.0);
-    }
-}
-
 /// Fills the level's pools; returns how many particles were refused for want of capacity.
 pub fn fill_pools(world: &mut ParticleWorld, level: &Level) -> u64 {
     let before = world.refused_spawns();
@@ -126,4 +113,17 @@ pub fn emitters(level: &Level, world: &ParticleWorld) -> Vec<Emitter> {
             })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nozzle_width;
+
+    #[test]
+    fn the_nozzle_widens_so_a_fast_rate_keeps_particles_a_diameter_apart() {
+        // 120 particles/s at 60 px/s, 4 px apart: 120 * 16 / 60 = 32 px wide.
+        assert_eq!(nozzle_width(120.0, 60.0, 4.0), 32.0);
+        assert_eq!(nozzle_width(10.0, 300.0, 4.0), 6.0);
+        assert_eq!(nozzle_width(5000.0, 0.0, 4.0), 96.0);
+    }
 }
