@@ -125,9 +125,12 @@ impl App {
         let mut config = surface
             .get_default_config(&adapter, size.width.max(1), size.height.max(1))
             .ok_or_else(|| AppError::Window("the graphics adapter cannot present to this window".into()))?;
-        // The render graph's goldens are made on a linear (non-sRGB) target; use the same here
-        // so the window shows exactly what `render-frame` writes.
-        config.format = config.format.remove_srgb_suffix();
+        // The render graph's goldens are made on a linear (non-sRGB) target; use the same here,
+        // where the surface offers it, so the window shows exactly what `render-frame` writes.
+        let linear = config.format.remove_srgb_suffix();
+        if surface.get_capabilities(&adapter).formats.contains(&linear) {
+            config.format = linear;
+        }
         surface.configure(&gpu.device, &config);
         let renderer = Renderer::new_for_surface(gpu, config.format, [config.width, config.height])
             .map_err(AppError::Render)?;
