@@ -33,7 +33,7 @@ impl Overlay {
         };
         let mut out = self.ctx.run_ui(input, |ui| {
             if paused {
-                pause_panel(ui.ctx(), level_name);
+                pause_panel(ui.ctx(), level_name, size[1] as f32);
             }
         });
         self.textures.append(std::mem::take(&mut out.textures_delta));
@@ -58,9 +58,10 @@ impl Overlay {
     }
 }
 
-fn pause_panel(ctx: &egui::Context, level_name: &str) {
-    egui::Window::new("Paused")
-        .anchor(egui::Align2::CENTER_CENTER, egui::vec2(0.0, 0.0))
+/// The panel sits below the HUD's big "PAUSED" label in the middle of the screen.
+fn pause_panel(ctx: &egui::Context, level_name: &str, height: f32) {
+    egui::Window::new("Controls")
+        .anchor(egui::Align2::CENTER_TOP, egui::vec2(0.0, height * 0.5 + 40.0))
         .collapsible(false)
         .resizable(false)
         .show(ctx, |ui| {

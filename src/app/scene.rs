@@ -126,8 +126,7 @@ impl SceneBuilder {
         scene.particles = self.particles.slices();
         scene.foam = &self.foam;
         scene.sprites = &self.sprites;
-        let message = if paused { "PAUSED" } else { "" };
-        scene.hud = Hud { visible: true, heat, paused, message, ..Hud::default() };
+        scene.hud = Hud { visible: true, heat, paused, ..Hud::default() };
         scene.camera = Camera::whole_map(w, h);
         scene.alpha = alpha;
         scene.time = time;

@@ -125,6 +125,7 @@ pub struct Hud<'a> {
     pub visible: bool,
     /// Ship heat 0..1; the gauge turns red and blinks above 0.8.
     pub heat: f32,
+    /// Score and the rescued counter are drawn only on levels with survivors (total > 0).
     pub score: u32,
     pub rescued: u32,
     pub survivors_total: u32,

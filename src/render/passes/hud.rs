@@ -62,12 +62,14 @@ pub fn layout(hud: &Hud<'_>, size: [u32; 2], time: f32) -> Vec<HudRect> {
     let heat = if hud.heat.is_finite() { hud.heat.clamp(0.0, 1.0) } else { 1.0 };
     out.push(HudRect { rect: [bar_x, margin, bar_w * heat, bar_h], color: heat_color(heat, time) });
 
-    // Score and survivors, top right.
-    let score = format!("SCORE {:06}", hud.score);
-    let rescued = format!("RESCUED {}/{}", hud.rescued, hud.survivors_total);
-    for (row, line) in [score, rescued].iter().enumerate() {
-        let x = w - margin - font::text_width(line, cell);
-        text(&mut out, line, x, margin + row as f32 * 10.0 * cell, cell, TEXT);
+    // Score and survivors, top right, on levels that have survivors to rescue.
+    if hud.survivors_total > 0 {
+        let score = format!("SCORE {:06}", hud.score);
+        let rescued = format!("RESCUED {}/{}", hud.rescued, hud.survivors_total);
+        for (row, line) in [score, rescued].iter().enumerate() {
+            let x = w - margin - font::text_width(line, cell);
+            text(&mut out, line, x, margin + row as f32 * 10.0 * cell, cell, TEXT);
+        }
     }
 
     // Message, bottom centre, on a dark band.
@@ -172,5 +174,15 @@ mod tests {
         assert!(paused.iter().any(|r| r.rect == [0.0, 0.0, 640.0, 360.0]));
         let msg = layout(&Hud { message: "GO", ..base }, [640, 360], 0.0);
         assert!(msg.len() > n);
+    }
+
+    #[test]
+    fn score_and_rescue_counter_show_only_on_levels_with_survivors() {
+        let with = Hud { visible: true, survivors_total: 3, ..Hud::default() };
+        let without = Hud { survivors_total: 0, ..with };
+        let right_half =
+            |hud: &Hud| layout(hud, [640, 360], 0.0).iter().filter(|r| r.rect[0] > 320.0).count();
+        assert_eq!(right_half(&without), 0, "nothing top right without survivors");
+        assert!(right_half(&with) > 20, "SCORE and RESCUED text drawn");
     }
 }
