@@ -163,8 +163,7 @@ fn materials() -> Option<MaterialTable> {
 /// when it is bad.
 fn load_level(path: &Path) -> Option<(Level, MaterialTable)> {
     let table = materials()?;
-    let names: Vec<String> = table.iter().map(|(_, m)| m.name.clone()).collect();
-    match Level::load(path, &names) {
+    match Level::load(path, &table.names()) {
         Ok(level) => Some((level, table)),
         Err(errors) => {
             eprintln!("{errors}");

@@ -12,8 +12,8 @@ use crate::sim::{self, MaterialTable, ParticleWorld};
 /// (1200) glows, freshly formed rock (300) barely, cold rock not at all.
 const GLOW_FROM: f32 = 400.0;
 const GLOW_FULL: f32 = 1200.0;
-/// Foam strength (velocity change, px/s) drawn at full size.
-const FOAM_FULL: f32 = 400.0;
+/// Foam strength (velocity change, px/s) drawn at full size and heard at full volume.
+pub(super) const FOAM_FULL: f32 = 400.0;
 
 #[derive(Default)]
 pub struct SceneBuilder {

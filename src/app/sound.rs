@@ -2,6 +2,7 @@
 //! in the material table (magma meeting water), the strongest splashes, explosions and the
 //! ship's overheat warning. The game knows nothing of audio; this reads what it reports.
 
+use super::scene::FOAM_FULL;
 use crate::audio::SoundEvent;
 use crate::game::Game;
 
@@ -9,8 +10,6 @@ use crate::game::Game;
 const OVERHEAT_AT: f32 = 0.8;
 /// Splashes per tick worth a sound; the rest of a big splash is the same noise.
 const SPLASHES_PER_TICK: usize = 3;
-/// Foam strength (velocity change, px/s) that plays a full-volume splash.
-const SPLASH_FULL: f32 = 400.0;
 
 /// The sound events of the tick just run, appended to `out`.
 pub fn tick_sounds(game: &mut Game, out: &mut Vec<SoundEvent>) {
@@ -32,7 +31,7 @@ pub fn tick_sounds(game: &mut Game, out: &mut Vec<SoundEvent>) {
         splashes
             .iter()
             .take(SPLASHES_PER_TICK)
-            .map(|s| SoundEvent::Splash { strength: (s / SPLASH_FULL).min(1.0) }),
+            .map(|s| SoundEvent::Splash { strength: (s / FOAM_FULL).min(1.0) }),
     );
     out.extend(world.explosions().iter().map(|e| SoundEvent::Explosion { size: e.radius }));
     if game.ship_heat() > OVERHEAT_AT {

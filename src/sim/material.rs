@@ -136,6 +136,11 @@ impl MaterialTable {
         self.materials.iter().enumerate().map(|(i, m)| (MaterialId(i as u8), m))
     }
 
+    /// Every material's name, in id order (what levels may name).
+    pub fn names(&self) -> Vec<String> {
+        self.materials.iter().map(|m| m.name.clone()).collect()
+    }
+
     pub fn colours(&self) -> Vec<[f32; 4]> {
         self.materials.iter().map(|m| m.colour).collect()
     }

@@ -14,6 +14,7 @@ use super::material::{MaterialId, MaterialTable, Phase};
 use super::react::{React, ReactOutput};
 use super::stage::StageTimes;
 use super::store::{Handle, NewParticle, Particles};
+use crate::field::testmaps::SplitMix64;
 use crate::field::{Rect, SignedField, WallMap};
 use glam::Vec2;
 use std::fmt;
@@ -71,12 +72,10 @@ pub struct ParticleWorld {
     pub(crate) thermal_dirty: bool,
 }
 
-/// splitmix64: the fixed flow-uv of the n-th spawned particle (seeded, reproducible).
+/// The fixed flow-uv of the n-th spawned particle: the first SplitMix64 output seeded with n
+/// (seeded, reproducible).
 fn spawn_uv(n: u64) -> Vec2 {
-    let mut z = n.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
+    let z = SplitMix64::new(n).next_u64();
     Vec2::new((z & 0xFFFF) as f32 / 65536.0, ((z >> 16) & 0xFFFF) as f32 / 65536.0)
 }
 

@@ -18,7 +18,7 @@ pub fn materials() -> MaterialTable {
 }
 
 pub fn material_names() -> Vec<String> {
-    materials().iter().map(|(_, m)| m.name.clone()).collect()
+    materials().names()
 }
 
 pub fn shipped_level(name: &str) -> Level {
