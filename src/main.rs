@@ -73,6 +73,10 @@ enum Command {
         /// A short run: the smallest size, two threads, no accuracy sweep.
         #[arg(long)]
         quick: bool,
+        /// Thread counts to run (sim and field), e.g. `--threads 1` or `--threads 1,2`;
+        /// default 1,2 (`--quick`: 2).
+        #[arg(long, value_delimiter = ',')]
+        threads: Option<Vec<usize>>,
     },
     /// Open the stage editor.
     Edit { level: Option<PathBuf> },
@@ -119,7 +123,7 @@ fn main() -> ExitCode {
             let Some((level, table)) = load_level(&level) else { return ExitCode::from(2) };
             render_frame(&level, table, ticks, &out, &size)
         }
-        Command::Bench { what, json, frames, quick } => bench(what, json, frames, quick),
+        Command::Bench { what, json, frames, quick, threads } => bench(what, json, frames, quick, threads),
         Command::Edit { .. } => not_yet("edit"),
     }
 }
@@ -248,12 +252,13 @@ fn render_frame(level: &Level, table: MaterialTable, ticks: u64, out: &Path, siz
     }
 }
 
-fn bench(what: BenchTarget, json: bool, frames: u32, quick: bool) -> ExitCode {
+fn bench(what: BenchTarget, json: bool, frames: u32, quick: bool, threads: Option<Vec<usize>>) -> ExitCode {
+    let threads = threads.unwrap_or(if quick { vec![2] } else { vec![1, 2] });
     let printed = match what {
         BenchTarget::Sim => {
-            let defaults = sim_bench::BenchOpts::default();
+            let defaults = sim_bench::BenchOpts { threads, ..Default::default() };
             let opts = if quick {
-                sim_bench::BenchOpts { sizes: vec![32_768], threads: vec![2], sweep: false, ..defaults }
+                sim_bench::BenchOpts { sizes: vec![32_768], sweep: false, ..defaults }
             } else {
                 defaults
             };
@@ -261,8 +266,7 @@ fn bench(what: BenchTarget, json: bool, frames: u32, quick: bool) -> ExitCode {
             report(&rows, json, || sim_bench::format_table(&rows))
         }
         BenchTarget::Field => {
-            let (sizes, threads, runs) =
-                if quick { (vec![256, 1024], vec![2], 5) } else { (vec![256, 512, 1024], vec![1, 2], 20) };
+            let (sizes, runs) = if quick { (vec![256, 1024], 5) } else { (vec![256, 512, 1024], 20) };
             let rows = field_bench::run(&sizes, &threads, runs);
             let window = field_window_bench(&threads, runs);
             if json {

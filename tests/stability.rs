@@ -56,20 +56,30 @@ fn band_bias(w: &ParticleWorld, lo: f32, hi: f32) -> f32 {
 fn column_of_100_layers_holds_still() {
     let mut s = scenes::column(100, 20);
     let top = |w: &ParticleWorld| w.positions().iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
-    let (mut rms_mid, mut top_mid) = (0.0, 0.0);
+    // Judged over windows of ticks, not at single ticks: a settling column still slips now
+    // and then (a short rise of the rms speed every few hundred ticks), and a single-tick
+    // reading says more about the phase of that cycle than about the column.
+    let mut rms = Vec::with_capacity(3000);
+    let mut top_mid = 0.0;
     for t in 1..=3000 {
         s.world.step();
+        rms.push(s.world.rms_speed());
         if t == 2500 {
-            rms_mid = s.world.rms_speed();
             top_mid = top(&s.world);
         }
     }
-    let rms = s.world.rms_speed();
+    let mean = |ticks: std::ops::Range<usize>| rms[ticks.clone()].iter().sum::<f64>() / ticks.len() as f64;
     let min_d = s.world.min_pair_distance();
-    assert!(rms <= 1e-3, "rms speed {rms:e} diameters/tick at rest");
-    // Not growing: at most 1.5x the value 500 ticks earlier (floor 2e-4, a fifth of the
-    // limit, where the settled column's residual motion fluctuates).
-    assert!(rms <= rms_mid.max(2e-4) * 1.5, "rms growing: {rms_mid:e} at 2500 -> {rms:e} at 3000");
+    // At rest at the end: the mean over the last 100 ticks.
+    let at_rest = mean(2900..3000);
+    assert!(at_rest <= 1e-3, "rms speed {at_rest:e} diameters/tick over the last 100 ticks");
+    // Not growing: the last 500 ticks at most 1.5x the 500 before (floor 2e-4, a fifth of
+    // the limit, where the settled column's residual motion fluctuates).
+    let (earlier, later) = (mean(2000..2500), mean(2500..3000));
+    assert!(
+        later <= earlier.max(2e-4) * 1.5,
+        "rms growing: {earlier:e} over ticks 2000-2500 -> {later:e} over 2500-3000"
+    );
     assert!(min_d >= 0.4, "minimum pair distance {min_d} diameters");
     // The bias (rate 0.12/s) is still converging; growth over the last 500 ticks stays
     // under a tenth of a diameter.
@@ -229,19 +239,32 @@ fn dam_break_front_is_subcritical_and_energy_does_not_grow() {
 
 #[test]
 fn mirrored_dam_break_stays_symmetric() {
-    let mut s = scenes::dam_break_mirror(12, 40);
-    let centre = (s.interior.x0 + s.interior.x1) as f32 * 0.5;
-    for _ in 0..240 {
-        s.world.step();
+    // Four mirrored setups, checked every 30 ticks for 360 ticks. Rounding differs between the
+    // sides (x and its mirror round differently), and the splash amplifies it (chaos), so each
+    // run may wander a little; a systematic bias (like the sideways drift f32 contact sums in
+    // a fixed scan order once gave) shows as the same sign in every run.
+    let mut last_offsets = Vec::new();
+    for (cols, rows) in [(12, 40), (10, 40), (14, 36), (12, 30)] {
+        let mut s = scenes::dam_break_mirror(cols, rows);
+        let centre = (s.interior.x0 + s.interior.x1) as f32 * 0.5;
+        let width = (s.interior.x1 - s.interior.x0) as f32;
+        let mut offset = 0.0;
+        for t in 1..=360 {
+            s.world.step();
+            if t % 30 != 0 {
+                continue;
+            }
+            let n = s.world.len() as f32;
+            let com = s.world.positions().iter().map(|p| p.x).sum::<f32>() / n;
+            let left = s.world.positions().iter().filter(|p| p.x < centre).count() as f32;
+            offset = (com - centre) / width;
+            assert!(offset.abs() <= 0.01, "{cols}x{rows}, tick {t}: centre of mass {com} vs {centre}");
+            assert!((left / n - 0.5).abs() <= 0.02, "{cols}x{rows}, tick {t}: left share {}", left / n);
+        }
+        last_offsets.push(offset);
     }
-    let n = s.world.len() as f32;
-    let com = s.world.positions().iter().map(|p| p.x).sum::<f32>() / n;
-    let left = s.world.positions().iter().filter(|p| p.x < centre).count() as f32;
-    // Float sums in a different order on each side make the flow diverge slowly (chaos); the
-    // mirror still holds to 1 % of the box width.
-    let width = (s.interior.x1 - s.interior.x0) as f32;
-    assert!((com - centre).abs() <= 0.01 * width, "centre of mass {com} vs {centre}");
-    assert!((left / n - 0.5).abs() <= 0.02, "left share {}", left / n);
+    let mean = last_offsets.iter().sum::<f32>() / last_offsets.len() as f32;
+    assert!(mean.abs() <= 0.004, "systematic drift: mean offset {mean} of the width ({last_offsets:?})");
 }
 
 fn mixing_hash(threads: usize, ticks: usize) -> (u64, usize) {

@@ -14,7 +14,6 @@ use super::config::Parallelism;
 use super::grid::{Cold, Grid, Hot};
 use super::halfshell::{self, PairKernel};
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable};
-use super::par::for_chunks;
 use glam::{DVec2, Vec2};
 
 #[derive(Clone, Copy, Debug, Default)]
@@ -80,10 +79,6 @@ pub fn tie_break(id_i: u32, id_j: u32) -> Vec2 {
 struct PairCoeff {
     /// stiffness x strength: acceleration per px of overlap (per dt²), before the mass share.
     push: f32,
-    /// Fraction of the relative normal velocity removed.
-    damping: f32,
-    /// Fraction of the relative tangential velocity removed (viscosity).
-    visc: f32,
     /// Harmonic-mean conductance of the pair (heat kernel sum).
     conductance: f32,
     /// Mass shares of the two sides: a (this row's material) against b, and b against a.
@@ -101,24 +96,45 @@ pub struct Me<'g> {
 }
 
 /// What one touching (or, with heat, heat-exchanging) pair gives the particle `me`.
-pub struct PairHit<'g> {
-    other: &'g Cold,
+pub struct PairHit {
     /// Acceleration on `me` before its mass share (the other side gets minus this).
     force: Vec2,
     ingress: f32,
     /// Conductance x kernel weight (heat stage's rate clamp).
     conduct: f32,
+    /// Mass shares of `me` and of the other side.
+    share_me: f32,
+    share_other: f32,
+    other_mat: u8,
     touching: bool,
 }
 
+/// The pair law's global constants (the same for every pair).
+#[derive(Clone, Copy)]
+struct Law {
+    /// Fraction of the relative normal velocity removed, less the viscous part (which the
+    /// `rel visc` term already removes along the normal too).
+    damping_less_visc: f32,
+    /// Fraction of the relative velocity removed (viscosity).
+    visc: f32,
+}
+
 /// The pair law: repulsion in the overlap, `n push (touch - d)`, less damping of the relative
-/// normal velocity and a viscous (tangential) part: without it, shear modes of a resting pile
-/// have no damping at all and creep for ever (the seed's per-pair repulsion; NUMERICS: pair
-/// damping is what holds 100 layers). Antisymmetric to the last bit (swapping the pair flips
-/// `n` and `rel` exactly). Candidates are filtered by squared distance first, so a pair that
-/// does not touch costs five flops and no square root.
+/// normal velocity and a viscous part (without it, shear modes of a resting pile have no
+/// damping at all and creep for ever; the seed's per-pair repulsion; NUMERICS: pair damping is
+/// what holds 100 layers), written as
+/// `n (push (touch - d) - (damping - visc) rel_n) - visc rel`, which is
+/// `n push (touch - d) - damping rel_n n - visc (rel - rel_n n)` with four fewer products.
+/// Antisymmetric to the last bit (swapping the pair flips `n` and `rel` exactly and keeps
+/// `rel_n`). Candidates are filtered by squared distance first, so a pair that does not touch
+/// costs five flops, no square root and no read of its cold half.
 #[inline(always)]
-fn pair<'g, const HEAT: bool>(me: &Me<'g>, h: &Hot, other: impl FnOnce() -> &'g Cold) -> Option<PairHit<'g>> {
+fn pair<'g, const HEAT: bool>(
+    me: &Me,
+    law: Law,
+    h: &Hot,
+    other: impl FnOnce() -> &'g Cold,
+) -> Option<PairHit> {
     let (dx, dy) = (me.hot.x - h.x, me.hot.y - h.y);
     let d2 = dx * dx + dy * dy;
     let touch = me.hot.radius + h.radius;
@@ -130,14 +146,24 @@ fn pair<'g, const HEAT: bool>(me: &Me<'g>, h: &Hot, other: impl FnOnce() -> &'g 
     let pc = &me.row[c.mat as usize % MAX_MATERIALS];
     let d = d2.sqrt();
     let conduct = if HEAT { pc.conductance * (1.0 - d / cut) } else { 0.0 };
+    let (share_me, share_other, other_mat) = (pc.share_ab, pc.share_ba, c.mat);
     if HEAT && d >= touch {
-        return Some(PairHit { other: c, force: Vec2::ZERO, ingress: 0.0, conduct, touching: false });
+        return Some(PairHit {
+            force: Vec2::ZERO,
+            ingress: 0.0,
+            conduct,
+            share_me,
+            share_other,
+            other_mat,
+            touching: false,
+        });
     }
     let n = if d > 1e-6 { Vec2::new(dx, dy) / d } else { tie_break(me.cold.id, c.id) };
     let rel = me.cold.vel - c.vel;
     let rel_n = rel.dot(n);
-    let force = n * (pc.push * (touch - d)) - (n * (pc.damping * rel_n) + (rel - n * rel_n) * pc.visc);
-    Some(PairHit { other: c, force, ingress: me.cold.core + c.core - d, conduct, touching: true })
+    let force = n * (pc.push * (touch - d) - law.damping_less_visc * rel_n) - rel * law.visc;
+    let ingress = me.cold.core + c.core - d;
+    Some(PairHit { force, ingress, conduct, share_me, share_other, other_mat, touching: true })
 }
 
 /// A particle's contact sums while its block is visited. Accelerations are summed in f64: the
@@ -165,12 +191,15 @@ fn add(o: &mut ContactAcc, hit: &PairHit, force: Vec2, other_mat: u8) {
 struct Kernel<'g, const HEAT: bool> {
     grid: &'g Grid,
     pairs: &'g [PairRow],
+    law: Law,
+    inv_dt2: f32,
 }
 
 impl<'g, const HEAT: bool> PairKernel for Kernel<'g, HEAT> {
     type Acc = ContactAcc;
+    type Out = ContactOut;
     type Me = Me<'g>;
-    type Hit = PairHit<'g>;
+    type Hit = PairHit;
 
     #[inline(always)]
     fn me(&self, k: usize) -> Me<'g> {
@@ -179,21 +208,20 @@ impl<'g, const HEAT: bool> PairKernel for Kernel<'g, HEAT> {
     }
 
     #[inline(always)]
-    fn pair(&self, me: &Me<'g>, j: usize, h: &Hot) -> Option<PairHit<'g>> {
+    fn pair(&self, me: &Me<'g>, j: usize, h: &Hot) -> Option<PairHit> {
+        // The cold half is looked up (and bounds-checked) only past the distance test.
         let cold = &self.grid.cold;
-        pair::<HEAT>(me, h, || &cold[j])
+        pair::<HEAT>(me, self.law, h, || &cold[j])
     }
 
     #[inline(always)]
-    fn mine(&self, me: &Me<'g>, acc: &mut ContactAcc, hit: &PairHit<'g>) {
-        let pc = &me.row[hit.other.mat as usize % MAX_MATERIALS];
-        add(acc, hit, hit.force * pc.share_ab, hit.other.mat);
+    fn mine(&self, _: &Me<'g>, acc: &mut ContactAcc, hit: &PairHit) {
+        add(acc, hit, hit.force * hit.share_me, hit.other_mat);
     }
 
     #[inline(always)]
-    fn theirs(&self, me: &Me<'g>, acc: &mut ContactAcc, hit: &PairHit<'g>) {
-        let pc = &me.row[hit.other.mat as usize % MAX_MATERIALS];
-        add(acc, hit, hit.force * -pc.share_ba, me.cold.mat);
+    fn theirs(&self, me: &Me<'g>, acc: &mut ContactAcc, hit: &PairHit) {
+        add(acc, hit, hit.force * -hit.share_other, me.cold.mat);
     }
 
     #[inline(always)]
@@ -203,29 +231,26 @@ impl<'g, const HEAT: bool> PairKernel for Kernel<'g, HEAT> {
         acc.out.conduct += mine.out.conduct;
         acc.out.mask |= mine.out.mask;
     }
+
+    #[inline(always)]
+    fn finish(&self, k: usize, a: &ContactAcc) -> ContactOut {
+        // Pinned particles feel no force (they still touch, heat and react).
+        let accel = if self.grid.cold[k].pinned { Vec2::ZERO } else { a.accel.as_vec2() * self.inv_dt2 };
+        ContactOut { accel, ..a.out }
+    }
 }
 
 impl Contacts {
     pub fn run(&mut self, grid: &Grid, table: &MaterialTable, params: &ContactParams) {
         self.fill_pairs(table, params);
-        let n = grid.hot.len();
-        self.acc.resize(n, ContactAcc::default());
-        let pairs = &self.pairs;
+        let law = Law { damping_less_visc: params.damping - params.viscosity, visc: params.viscosity };
+        let (pairs, inv_dt2) = (&self.pairs, params.inv_dt2);
+        let (acc, out) = (&mut self.acc, &mut self.out);
         if params.heat {
-            halfshell::run(grid, params.par, &Kernel::<true> { grid, pairs }, &mut self.acc);
+            halfshell::run(grid, params.par, &Kernel::<true> { grid, pairs, law, inv_dt2 }, acc, out);
         } else {
-            halfshell::run(grid, params.par, &Kernel::<false> { grid, pairs }, &mut self.acc);
+            halfshell::run(grid, params.par, &Kernel::<false> { grid, pairs, law, inv_dt2 }, acc, out);
         }
-        self.out.resize(n, ContactOut::default());
-        let (acc, cold, inv_dt2) = (&self.acc, &grid.cold, params.inv_dt2);
-        for_chunks(params.par, self.out.as_mut_slice(), |s, out: &mut [ContactOut]| {
-            for (k, o) in out.iter_mut().enumerate() {
-                let a = acc[s + k];
-                // Pinned particles feel no force (they still touch, heat and react).
-                let accel = if cold[s + k].pinned { Vec2::ZERO } else { a.accel.as_vec2() * inv_dt2 };
-                *o = ContactOut { accel, ..a.out };
-            }
-        });
     }
 
     fn fill_pairs(&mut self, t: &MaterialTable, p: &ContactParams) {
@@ -236,8 +261,6 @@ impl Contacts {
                 let (ida, idb) = (MaterialId(a as u8), MaterialId(b as u8));
                 *pc = PairCoeff {
                     push: p.stiffness * t.strength(ida, idb),
-                    damping: p.damping,
-                    visc: p.viscosity,
                     conductance: t.conductance(ida, idb),
                     share_ab: t.mass_factor(ida, idb),
                     share_ba: t.mass_factor(idb, ida),

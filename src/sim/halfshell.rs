@@ -22,6 +22,8 @@ fn block_size(n: usize) -> usize {
 pub trait PairKernel: Sync {
     /// Per-particle accumulator (what the stage sums).
     type Acc: Copy + Default + Send;
+    /// What the stage gives per particle once all its pairs are in.
+    type Out: Copy + Default + Send;
     /// What the kernel reads of the particle whose pairs are visited.
     type Me;
     /// What one interacting pair gives.
@@ -35,6 +37,8 @@ pub trait PairKernel: Sync {
     fn theirs(&self, me: &Self::Me, acc: &mut Self::Acc, hit: &Self::Hit);
     /// Merges `me`'s own sum into what earlier particles of the block gave it.
     fn merge(&self, acc: &mut Self::Acc, mine: Self::Acc);
+    /// The output of sorted index `k` from its complete sum.
+    fn finish(&self, k: usize, acc: &Self::Acc) -> Self::Out;
 }
 
 /// Visits the pairs of `lo..hi` with `me`; with `SYM` the other side (inside the block whose
@@ -62,25 +66,40 @@ fn visit<K: PairKernel, const SYM: bool>(
     }
 }
 
-/// Runs `kernel` over every pair within the grid's neighbour rows; `acc[k]` ends as the sum of
-/// sorted index `k`'s pairs.
-pub fn run<K: PairKernel>(g: &Grid, par: Parallelism, kernel: &K, acc: &mut [K::Acc]) {
-    for_blocks(par, block_size(acc.len()), acc, |s, out: &mut [K::Acc]| {
-        let e = s + out.len();
-        out.fill(K::Acc::default());
+/// Runs `kernel` over every pair within the grid's neighbour rows; `out[k]` ends as the
+/// finished sum of sorted index `k`'s pairs (`acc` is the scratch of the sums). A block's sums
+/// are complete when the block ends (it visits its cross-block pairs itself), so each block
+/// finishes its own particles: no second pass.
+pub fn run<K: PairKernel>(
+    g: &Grid,
+    par: Parallelism,
+    kernel: &K,
+    acc: &mut Vec<K::Acc>,
+    out: &mut Vec<K::Out>,
+) {
+    let n = g.hot.len();
+    acc.resize(n, K::Acc::default());
+    out.resize(n, K::Out::default());
+    let data = (acc.as_mut_slice(), out.as_mut_slice());
+    for_blocks(par, block_size(n), data, |s, (acc, out): (&mut [K::Acc], &mut [K::Out])| {
+        let e = s + acc.len();
+        acc.fill(K::Acc::default());
         let mut cache = RowCache::default();
         for k in s..e {
             let me = kernel.me(k);
             let [up, left, right, down] = g.neighbours_cached(k, &mut cache);
             let mut mine = K::Acc::default();
             // Lower indices inside the block were paired with `k` when they were `me`.
-            visit::<K, false>(kernel, g, &me, (up.0, up.1.min(s)), &mut mine, out, s);
-            visit::<K, false>(kernel, g, &me, (left.0, left.1.min(s)), &mut mine, out, s);
-            visit::<K, true>(kernel, g, &me, (right.0, right.1.min(e)), &mut mine, out, s);
-            visit::<K, false>(kernel, g, &me, (right.0.max(e), right.1), &mut mine, out, s);
-            visit::<K, true>(kernel, g, &me, (down.0, down.1.min(e)), &mut mine, out, s);
-            visit::<K, false>(kernel, g, &me, (down.0.max(e), down.1), &mut mine, out, s);
-            kernel.merge(&mut out[k - s], mine);
+            visit::<K, false>(kernel, g, &me, (up.0, up.1.min(s)), &mut mine, acc, s);
+            visit::<K, false>(kernel, g, &me, (left.0, left.1.min(s)), &mut mine, acc, s);
+            visit::<K, true>(kernel, g, &me, (right.0, right.1.min(e)), &mut mine, acc, s);
+            visit::<K, false>(kernel, g, &me, (right.0.max(e), right.1), &mut mine, acc, s);
+            visit::<K, true>(kernel, g, &me, (down.0, down.1.min(e)), &mut mine, acc, s);
+            visit::<K, false>(kernel, g, &me, (down.0.max(e), down.1), &mut mine, acc, s);
+            kernel.merge(&mut acc[k - s], mine);
+        }
+        for (k, (o, a)) in (s..).zip(out.iter_mut().zip(acc.iter())) {
+            *o = kernel.finish(k, a);
         }
     });
 }

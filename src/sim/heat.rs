@@ -51,6 +51,9 @@ struct Exchange<'g> {
     grid: &'g Grid,
     scale: &'g [f32],
     kappa: &'g [[f32; MAX_MATERIALS]],
+    mats: &'g [MatHeat; MAX_MATERIALS],
+    dt: f32,
+    ambient: f32,
 }
 
 /// A particle as the exchange kernel sees it.
@@ -63,6 +66,8 @@ struct Me<'g> {
 
 impl<'g> PairKernel for Exchange<'g> {
     type Acc = f64;
+    /// Energy received this substep.
+    type Out = f32;
     type Me = Me<'g>;
     type Hit = f32;
 
@@ -107,6 +112,16 @@ impl<'g> PairKernel for Exchange<'g> {
     fn merge(&self, acc: &mut f64, mine: f64) {
         *acc += mine;
     }
+
+    #[inline(always)]
+    fn finish(&self, k: usize, sum: &f64) -> f32 {
+        let mut q = *sum as f32 * self.dt;
+        let m = self.mats[self.grid.cold[k].mat as usize % MAX_MATERIALS];
+        if m.cooling > 0.0 {
+            q -= m.cooling * m.capacity * (self.grid.temp[k] - self.ambient);
+        }
+        q
+    }
 }
 
 impl Heat {
@@ -118,16 +133,14 @@ impl Heat {
         p: &mut Particles,
         hp: &HeatParams,
     ) {
-        let n = grid.hot.len();
-        self.scale.resize(n, 1.0);
-        self.gain.resize(n, 0.0);
+        self.scale.resize(grid.hot.len(), 1.0);
         let dt = hp.dt;
         let mut mats = [MatHeat::default(); MAX_MATERIALS];
         for (id, m) in table.iter() {
             let cooling = if m.ambient_cooling > 0.0 { (m.ambient_cooling * dt).min(1.0) } else { 0.0 };
             mats[id.index()] = MatHeat { capacity: m.mass * m.heat_capacity, cooling };
         }
-        let (cold, temps) = (&grid.cold, &grid.temp);
+        let cold = &grid.cold;
         for_chunks(hp.par, self.scale.as_mut_slice(), |s, out: &mut [f32]| {
             for (k, o) in out.iter_mut().enumerate() {
                 let cap = mats[cold[s + k].mat as usize % MAX_MATERIALS].capacity;
@@ -141,20 +154,9 @@ impl Heat {
                 *k = table.conductance(MaterialId(a as u8), MaterialId(b as u8));
             }
         }
-        self.sums.resize(n, 0.0);
-        let kernel = Exchange { grid, scale: &self.scale, kappa: &self.kappa };
-        halfshell::run(grid, hp.par, &kernel, &mut self.sums);
-        let sums = &self.sums;
-        for_chunks(hp.par, self.gain.as_mut_slice(), |s, out: &mut [f32]| {
-            for (k, o) in (s..).zip(out.iter_mut()) {
-                let mut q = sums[k] as f32 * dt;
-                let m = mats[cold[k].mat as usize % MAX_MATERIALS];
-                if m.cooling > 0.0 {
-                    q -= m.cooling * m.capacity * (temps[k] - hp.ambient);
-                }
-                *o = q;
-            }
-        });
+        let kernel =
+            Exchange { grid, scale: &self.scale, kappa: &self.kappa, mats: &mats, dt, ambient: hp.ambient };
+        halfshell::run(grid, hp.par, &kernel, &mut self.sums, &mut self.gain);
         self.apply(grid, table, p, hp.par);
     }
 

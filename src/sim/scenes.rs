@@ -93,9 +93,11 @@ pub fn dam_break(n: usize) -> Scene {
     s
 }
 
-/// Two water blocks mirrored about the box's centre line, `cols` x `rows` each.
+/// Two hex-packed water blocks mirrored about the box's centre line, `cols` x `rows` each
+/// (hex, not square, stacking: a square-stacked column buckles, an instability that amplifies
+/// rounding-level differences between the sides into a sideways collapse).
 pub fn dam_break_mirror(cols: usize, rows: usize) -> Scene {
-    let bw = cols as f32 * 2.0 * R;
+    let bw = hex_width(cols);
     let width = (bw * 5.0) as u32 + 2 * WALL;
     let height = (rows as f32 * ROW * 1.25) as u32 + 2 * WALL + 8;
     let mut s = empty("dam_break_mirror", width, height, SimConfig::default(), 2 * cols * rows);
@@ -103,10 +105,11 @@ pub fn dam_break_mirror(cols: usize, rows: usize) -> Scene {
     let fy = floor_y(s.interior);
     let water = mat("water");
     for row in 0..rows {
+        let shift = if row % 2 == 1 { R } else { 0.0 };
         for col in 0..cols {
-            // Square-stacked columns at exactly mirrored x, so the setup is symmetric.
-            let y = fy - row as f32 * 2.0 * R;
-            let dx = R + col as f32 * 2.0 * R;
+            // Exactly mirrored x (distances from each wall), so the setup is symmetric.
+            let y = fy - row as f32 * ROW;
+            let dx = R + shift + col as f32 * 2.0 * R;
             let _ = s.world.spawn(water, Vec2::new(lx + dx, y), Vec2::ZERO);
             let _ = s.world.spawn(water, Vec2::new(rx - dx, y), Vec2::ZERO);
         }
