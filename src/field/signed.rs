@@ -135,7 +135,12 @@ impl SignedField {
 
     /// Signed px distance of a pixel: > 0 inside walls, < 0 in free space. Outside the map the
     /// value continues the nearest edge pixel's with slope 1 (outside counts as wall).
+    #[inline]
     pub fn distance_at(&self, x: u32, y: u32) -> f32 {
+        // In the map (the integrate stage's one read per particle): a plain look-up.
+        if x < self.width && y < self.height {
+            return self.dist[(y * self.width + x) as usize];
+        }
         self.value(x as i64, y as i64)
     }
 
@@ -163,6 +168,7 @@ impl SignedField {
     }
 
     /// Pixel value with the outside extension used by [`SignedField::sample`].
+    #[inline]
     fn value(&self, x: i64, y: i64) -> f32 {
         let (w, h) = (self.width as i64, self.height as i64);
         let cx = x.clamp(0, w - 1);

@@ -200,11 +200,17 @@ impl<'g, const HEAT: bool> PairKernel for Kernel<'g, HEAT> {
     type Out = ContactOut;
     type Me = Me<'g>;
     type Hit = PairHit;
+    const BY_REACH: bool = HEAT;
 
     #[inline(always)]
     fn me(&self, k: usize) -> Me<'g> {
         let cold = self.grid.cold[k];
         Me { hot: self.grid.hot[k], cold, row: &self.pairs[cold.mat as usize] }
+    }
+
+    #[inline(always)]
+    fn hot<'m>(&self, me: &'m Me<'g>) -> &'m Hot {
+        &me.hot
     }
 
     #[inline(always)]

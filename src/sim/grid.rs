@@ -68,6 +68,8 @@ pub struct Grid {
     pub(crate) inv: Vec<u32>,
     /// Cell of each sorted index.
     pub(crate) skey: Vec<u32>,
+    /// By sorted index, then `HOT_PAD` never-near entries (so the distance test can read four
+    /// candidates from any index, near4.rs).
     pub(crate) hot: Vec<Hot>,
     pub(crate) cold: Vec<Cold>,
     /// Temperature by sorted index (heat and interactor passes).
@@ -121,7 +123,16 @@ fn permute<T: Copy + Send + Sync + Default>(
     std::mem::swap(data, spare);
 }
 
+/// Entries past the last particle in `Grid::hot`: NaN everywhere, so never within any cut.
+const HOT_PAD: usize = 3;
+const NEVER_NEAR: Hot = Hot { x: f32::NAN, y: f32::NAN, radius: f32::NAN, reach: f32::NAN };
+
 impl Grid {
+    /// Particles in the grid.
+    pub fn len(&self) -> usize {
+        self.cold.len()
+    }
+
     /// The candidate ranges of sorted index `k`: the row above, its own row left of `k`, its
     /// own row right of `k`, and the row below (empty outside the grid). Splitting the own
     /// row around `k` keeps the self-pair out without a test per candidate.
@@ -227,7 +238,7 @@ impl Grid {
 
     fn fill_bodies(&mut self, p: &Particles, input: &GridInput) {
         let n = p.len();
-        self.hot.resize(n, Hot::default());
+        self.hot.resize(n + HOT_PAD, NEVER_NEAR);
         self.cold.resize(n, Cold::default());
         self.temp.resize(n, 0.0);
         let mut mats = [MatBody::default(); MAX_MATERIALS];
@@ -242,7 +253,7 @@ impl Grid {
         let perm = &self.perm;
         let t = input.interactor_t;
         let inv_substeps = 1.0 / input.substeps as f32;
-        let out = (self.hot.as_mut_slice(), (self.cold.as_mut_slice(), self.temp.as_mut_slice()));
+        let out = (&mut self.hot[..n], (self.cold.as_mut_slice(), self.temp.as_mut_slice()));
         type Chunk<'c> = (&'c mut [Hot], (&'c mut [Cold], &'c mut [f32]));
         for_chunks(input.par, out, |s, (hot, (cold, temp)): Chunk| {
             for (k, &i) in perm[s..s + hot.len()].iter().enumerate() {

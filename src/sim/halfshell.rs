@@ -9,6 +9,7 @@
 
 use super::config::Parallelism;
 use super::grid::{Grid, Hot, RowCache};
+use super::near4::near_mask;
 use super::par::for_blocks;
 
 /// Particles per block: a sixteenth of them, so that threads have blocks to share (small
@@ -28,7 +29,11 @@ pub trait PairKernel: Sync {
     type Me;
     /// What one interacting pair gives.
     type Hit;
+    /// Candidates are near within the sum of reaches (else of radii).
+    const BY_REACH: bool;
     fn me(&self, k: usize) -> Self::Me;
+    /// What the distance test reads of `me`.
+    fn hot<'m>(&self, me: &'m Self::Me) -> &'m Hot;
     /// The pair of `me` with sorted index `j` (its `Hot` given); `None` if they do not interact.
     fn pair(&self, me: &Self::Me, j: usize, h: &Hot) -> Option<Self::Hit>;
     /// Adds the hit to `me`'s side.
@@ -53,16 +58,24 @@ fn visit<K: PairKernel, const SYM: bool>(
     out: &mut [K::Acc],
     s: usize,
 ) {
-    if lo >= hi {
-        return;
-    }
-    for (j, h) in (lo..).zip(&g.hot[lo..hi]) {
-        if let Some(hit) = kernel.pair(me, j, h) {
-            kernel.mine(me, mine, &hit);
-            if SYM {
-                kernel.theirs(me, &mut out[j - s], &hit);
+    // Four candidates per distance test (near4.rs); the grid pads `hot` with never-near
+    // entries, so a group may run past `hi` and the mask drops what lies beyond.
+    let mut j = lo;
+    while j < hi {
+        let group = g.hot[j..j + 4].try_into().expect("four candidates");
+        let valid = (1u32 << (hi - j).min(4)) - 1;
+        let mut bits = near_mask(kernel.hot(me), group, K::BY_REACH) & valid;
+        while bits != 0 {
+            let k = j + bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            if let Some(hit) = kernel.pair(me, k, &g.hot[k]) {
+                kernel.mine(me, mine, &hit);
+                if SYM {
+                    kernel.theirs(me, &mut out[k - s], &hit);
+                }
             }
         }
+        j += 4;
     }
 }
 
@@ -77,7 +90,7 @@ pub fn run<K: PairKernel>(
     acc: &mut Vec<K::Acc>,
     out: &mut Vec<K::Out>,
 ) {
-    let n = g.hot.len();
+    let n = g.len();
     acc.resize(n, K::Acc::default());
     out.resize(n, K::Out::default());
     let data = (acc.as_mut_slice(), out.as_mut_slice());

@@ -70,6 +70,7 @@ impl<'g> PairKernel for Exchange<'g> {
     type Out = f32;
     type Me = Me<'g>;
     type Hit = f32;
+    const BY_REACH: bool = true;
 
     #[inline(always)]
     fn me(&self, k: usize) -> Me<'g> {
@@ -80,6 +81,11 @@ impl<'g> PairKernel for Exchange<'g> {
             scale: self.scale[k],
             kappa: &self.kappa[g.cold[k].mat as usize],
         }
+    }
+
+    #[inline(always)]
+    fn hot<'m>(&self, me: &'m Me<'g>) -> &'m Hot {
+        &me.hot
     }
 
     #[inline(always)]
@@ -133,7 +139,7 @@ impl Heat {
         p: &mut Particles,
         hp: &HeatParams,
     ) {
-        self.scale.resize(grid.hot.len(), 1.0);
+        self.scale.resize(grid.len(), 1.0);
         let dt = hp.dt;
         let mut mats = [MatHeat::default(); MAX_MATERIALS];
         for (id, m) in table.iter() {

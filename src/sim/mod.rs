@@ -19,6 +19,7 @@ pub mod interactor;
 pub mod material;
 mod material_load;
 mod measure;
+mod near4;
 mod par;
 mod react;
 pub mod scenes;
