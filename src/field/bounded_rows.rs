@@ -49,9 +49,10 @@ pub(super) struct BoundedScratch {
     opp: Vec<i16>,
     /// Each column's kind as a mask (-1 wall, 0 free; the frame is wall).
     kind: Vec<i16>,
-    /// The row of the seed a column offers to a free / a wall pixel: its opposite pixel's if it
-    /// is of the pixel's kind, else this row (the column's own pixel, or the frame's).
-    seed_row: Vec<[i32; 2]>,
+    /// The row of the column's nearest opposite pixel (this row for the padding and the frame):
+    /// the seed the column offers a pixel of its own kind; to a pixel of the other kind it
+    /// offers its own pixel, in this row.
+    opp_row: Vec<i16>,
 }
 
 impl BoundedScratch {
@@ -60,7 +61,7 @@ impl BoundedScratch {
         self.base.resize(padded, FAR_KEY);
         self.opp.resize(padded, 0);
         self.kind.resize(padded, 0);
-        self.seed_row.resize(padded, [0; 2]);
+        self.opp_row.resize(padded, 0);
     }
 }
 
@@ -84,35 +85,38 @@ pub(super) fn row(
     let padded = ww.next_multiple_of(LANES) + 2 * d;
     let (base, opp) = (&mut sc.base[..padded], &mut sc.opp[..padded]);
     let kind = &mut sc.kind[..padded];
-    let seed_row = &mut sc.seed_row[..padded];
+    let opp_row = &mut sc.opp_row[..padded];
+    let y16 = y as i16;
 
     // Candidates: the window's columns (at d + x), then the padding (nothing, or the frame).
+    // Plain i16 lane arithmetic, so the loop vectorises.
     for x0 in (0..ww).step_by(STRIP) {
         let n = STRIP.min(ww - x0);
         // Strip-major: the strip starting at column x0 holds wh rows of STRIP entries.
         let src = &cols[x0 * wh + ly * STRIP..][..n];
         let (b, o) = (&mut base[d + x0..][..n], &mut opp[d + x0..][..n]);
-        let k = &mut kind[d + x0..][..n];
-        let sr = &mut seed_row[d + x0..][..n];
+        let (k, r) = (&mut kind[d + x0..][..n], &mut opp_row[d + x0..][..n]);
         for i in 0..n {
-            let (ny, wall) = (src[i] as i32 - 1, row[x0 + i]);
-            let g = (ny - y).unsigned_abs() as i16;
-            o[i] = if src[i] == NONE16 { FAR_KEY } else { (g * g) << SHIFT };
-            b[i] = if wall { 0 } else { o[i] };
-            k[i] = -(wall as i16);
-            sr[i] = if wall { [y, ny] } else { [ny, y] };
+            let ny = src[i].wrapping_sub(1) as i16;
+            let m = -(row[x0 + i] as i16);
+            // g <= D where there is an opposite pixel; its square cannot wrap then.
+            let g = ny.wrapping_sub(y16).wrapping_abs();
+            o[i] = if src[i] == NONE16 { FAR_KEY } else { g.wrapping_mul(g) << SHIFT };
+            b[i] = o[i] & !m;
+            k[i] = m;
+            r[i] = ny;
         }
     }
     for pad in [0..d, d + ww..padded] {
         base[pad.clone()].fill(FAR_KEY);
         opp[pad.clone()].fill(0);
         kind[pad.clone()].fill(0);
-        seed_row[pad].fill([y; 2]);
+        opp_row[pad].fill(y16);
     }
     // The frame is a wall column: distance 0 for free pixels, nothing for wall pixels.
     for (edge, x) in [(win.x0 == 0, d.wrapping_sub(1)), (win.x1 == walls.width(), d + ww)] {
         if edge && d > 0 {
-            (base[x], opp[x], kind[x], seed_row[x]) = (0, FAR_KEY, -1, [y; 2]);
+            (base[x], opp[x], kind[x], opp_row[x]) = (0, FAR_KEY, -1, y16);
         }
     }
 
@@ -130,12 +134,14 @@ pub(super) fn row(
             *e = signed_value(m != 0, if e2 <= clamp2 { v } else { far });
         }
         dist[x0..x0 + n].copy_from_slice(&e[..n]);
-        // The winning column (padded index) and the row of the seed it offers this pixel's kind:
-        // a table look-up, as the kind comparison would be a data-dependent branch.
+        // The winning column (padded index) and the row of the seed it offers this pixel's
+        // kind: its opposite pixel's if it is of the pixel's kind, else its own, in this row
+        // (a select, as a kind comparison would be a data-dependent branch).
         for ((out, &key), (i, &m)) in near[x0..x0 + n].iter_mut().zip(&best).zip(mask.iter().enumerate()) {
             let xs = x0 + i + (key & ((1 << SHIFT) - 1)) as usize;
-            let yy = seed_row[xs][(m & 1) as usize];
-            let seed = pack(win.x0 as i32 + xs as i32 - d as i32, yy);
+            let same = !(kind[xs] ^ m);
+            let yy = (opp_row[xs] & same) | (y16 & !same);
+            let seed = pack(win.x0 as i32 + xs as i32 - d as i32, yy as i32);
             *out = if key >> SHIFT > clamp2 { NO_NEAR } else { seed };
         }
     }
