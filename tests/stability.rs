@@ -55,6 +55,9 @@ fn band_bias(w: &ParticleWorld, lo: f32, hi: f32) -> f32 {
 #[test]
 fn column_of_100_layers_holds_still() {
     let mut s = scenes::column(100, 20);
+    // The solver itself holds the column: sleeping (which would freeze it once still, and is
+    // tested in tests/sleep.rs) is off here.
+    s.world.config_mut().sleep_after = 0;
     let top = |w: &ParticleWorld| w.positions().iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
     // Judged over windows of ticks, not at single ticks: a settling column still slips now
     // and then (a short rise of the rms speed every few hundred ticks), and a single-tick

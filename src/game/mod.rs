@@ -64,6 +64,8 @@ pub struct Stats {
 pub struct ParticleStats {
     pub total: u64,
     pub by_material: std::collections::BTreeMap<String, u64>,
+    /// Settled particles asleep (left out of most of the step).
+    pub sleeping: u64,
 }
 
 impl Game {
@@ -217,6 +219,6 @@ impl Game {
             .filter(|(_, n)| **n > 0)
             .map(|((_, m), n)| (m.name.clone(), *n as u64))
             .collect();
-        ParticleStats { total: sim.len() as u64, by_material }
+        ParticleStats { total: sim.len() as u64, by_material, sleeping: sim.sleepers() as u64 }
     }
 }

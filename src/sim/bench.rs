@@ -110,8 +110,22 @@ pub fn run(opts: &BenchOpts) -> Vec<SimBenchRow> {
         rows.push(in_pool(threads, || measure(scenes::mixing(20_000), threads, opts, String::new())));
     }
     if opts.sweep {
+        rows.extend(settled(opts));
         rows.extend(sweep(opts));
     }
+    rows
+}
+
+/// The settled tanks (32,000 particles at rest after 1,500 ticks) at each thread count, and at
+/// 2 threads with sleeping off: what a settled region costs, and what sleeping saves.
+fn settled(opts: &BenchOpts) -> Vec<SimBenchRow> {
+    let settle = BenchOpts { warmup: 1500, ..opts.clone() };
+    let mut rows: Vec<SimBenchRow> = (opts.threads.iter())
+        .map(|&t| in_pool(t, || measure(scenes::tanks(32_768), t, &settle, "settled, sleeping".into())))
+        .collect();
+    let mut awake = scenes::tanks(32_768);
+    awake.world.config_mut().sleep_after = 0;
+    rows.push(in_pool(2, || measure(awake, 2, &settle, "settled, sleeping off".into())));
     rows
 }
 

@@ -9,6 +9,7 @@ use super::config::Parallelism;
 use super::contact::tie_break;
 use super::material::{MaterialTable, Phase};
 use super::par::for_chunks;
+use super::sleep;
 use super::store::{Particles, flag};
 use glam::Vec2;
 
@@ -24,14 +25,17 @@ pub struct Blast {
 
 /// Applies `blasts` to every live, non-interactor particle: pushes free ones, heats all.
 pub fn apply_blasts(p: &mut Particles, table: &MaterialTable, blasts: &[Blast], dt: f32, par: Parallelism) {
-    let (pos, mats, flags, handle) = (&p.pos, &p.material, &p.flags, &p.handle);
-    let data = (p.vel.as_mut_slice(), (p.enthalpy.as_mut_slice(), p.temperature.as_mut_slice()));
-    type Chunk<'c> = (&'c mut [Vec2], (&'c mut [f32], &'c mut [f32]));
-    for_chunks(par, data, |s, (vel, (h, temp)): Chunk| {
+    let (pos, mats, handle) = (&p.pos, &p.material, &p.handle);
+    let data = (
+        p.vel.as_mut_slice(),
+        (p.enthalpy.as_mut_slice(), (p.temperature.as_mut_slice(), p.flags.as_mut_slice())),
+    );
+    type Chunk<'c> = (&'c mut [Vec2], (&'c mut [f32], (&'c mut [f32], &'c mut [u8])));
+    for_chunks(par, data, |s, (vel, (h, (temp, flags))): Chunk| {
         for k in 0..vel.len() {
             let i = s + k;
             let m = table.get(mats[i]);
-            if flags[i] & flag::DEAD != 0 || m.phase == Phase::Interactor {
+            if flags[k] & flag::DEAD != 0 || m.phase == Phase::Interactor {
                 continue;
             }
             let mut heated = false;
@@ -41,6 +45,8 @@ pub fn apply_blasts(p: &mut Particles, table: &MaterialTable, blasts: &[Blast], 
                 if d >= b.radius {
                     continue;
                 }
+                // A blast wakes what it reaches (sleep.rs).
+                flags[k] = sleep::woken(flags[k]);
                 let falloff = 1.0 - d / b.radius;
                 if !m.rigid {
                     let dir = if d > 1e-6 { off / d } else { tie_break(handle[i], u32::MAX) };

@@ -54,6 +54,12 @@ pub struct SimConfig {
     pub foam_threshold: f32,
     /// Temperature the non-conservative `ambient_cooling` of a material pulls toward.
     pub ambient_temperature: f32,
+    /// Ticks a particle must stay below `still_speed` before it sleeps (sleep.rs); 0: never.
+    pub sleep_after: u8,
+    /// Speed (px/s) below which a particle counts as still.
+    pub still_speed: f32,
+    /// Relative speed (px/s) of a touching neighbour that wakes a sleeping particle.
+    pub wake_speed: f32,
     pub parallelism: Parallelism,
 }
 
@@ -73,6 +79,9 @@ impl Default for SimConfig {
             max_step: 0.9,
             foam_threshold: 90.0,
             ambient_temperature: 20.0,
+            sleep_after: 30,
+            still_speed: 0.25,
+            wake_speed: 1.0,
             parallelism: Parallelism::Rayon { chunk: Parallelism::DEFAULT_CHUNK },
         }
     }

@@ -26,6 +26,8 @@ pub struct ContactOut {
     pub conduct: f32,
     /// Bit m set: touching a particle of material m.
     pub mask: u32,
+    /// Touched by a particle moving faster than the wake speed relative to it (sleep.rs).
+    pub wake: bool,
 }
 
 pub struct ContactParams {
@@ -34,6 +36,8 @@ pub struct ContactParams {
     pub viscosity: f32,
     pub inv_dt2: f32,
     pub heat: bool,
+    /// Squared relative displacement per substep (px²) of a touch that wakes a sleeper.
+    pub wake_step2: f32,
     pub par: Parallelism,
 }
 
@@ -107,6 +111,8 @@ pub struct PairHit {
     share_other: f32,
     other_mat: u8,
     touching: bool,
+    /// Relative motion fast enough to wake a sleeper.
+    wakes: bool,
 }
 
 /// The pair law's global constants (the same for every pair).
@@ -117,6 +123,7 @@ struct Law {
     damping_less_visc: f32,
     /// Fraction of the relative velocity removed (viscosity).
     visc: f32,
+    wake_step2: f32,
 }
 
 /// The pair law: repulsion in the overlap, `n push (touch - d)`, less damping of the relative
@@ -143,11 +150,17 @@ fn pair<'g, const HEAT: bool>(
         return None;
     }
     let c = other();
+    // Two sleepers stay put: no force between them (with heat, only the conductance counts,
+    // for the heat stage's rate clamp).
+    let both_asleep = me.cold.asleep && c.asleep;
+    if both_asleep && !HEAT {
+        return None;
+    }
     let pc = &me.row[c.mat as usize % MAX_MATERIALS];
     let d = d2.sqrt();
     let conduct = if HEAT { pc.conductance * (1.0 - d / cut) } else { 0.0 };
     let (share_me, share_other, other_mat) = (pc.share_ab, pc.share_ba, c.mat);
-    if HEAT && d >= touch {
+    if HEAT && (d >= touch || both_asleep) {
         return Some(PairHit {
             force: Vec2::ZERO,
             ingress: 0.0,
@@ -156,6 +169,7 @@ fn pair<'g, const HEAT: bool>(
             share_other,
             other_mat,
             touching: false,
+            wakes: false,
         });
     }
     let n = if d > 1e-6 { Vec2::new(dx, dy) / d } else { tie_break(me.cold.id, c.id) };
@@ -163,7 +177,8 @@ fn pair<'g, const HEAT: bool>(
     let rel_n = rel.dot(n);
     let force = n * (pc.push * (touch - d) - law.damping_less_visc * rel_n) - rel * law.visc;
     let ingress = me.cold.core + c.core - d;
-    Some(PairHit { force, ingress, conduct, share_me, share_other, other_mat, touching: true })
+    let wakes = rel.length_squared() > law.wake_step2;
+    Some(PairHit { force, ingress, conduct, share_me, share_other, other_mat, touching: true, wakes })
 }
 
 /// A particle's contact sums while its block is visited. Accelerations are summed in f64: the
@@ -184,6 +199,7 @@ fn add(o: &mut ContactAcc, hit: &PairHit, force: Vec2, other_mat: u8) {
         o.accel += force.as_dvec2();
         o.out.ingress = o.out.ingress.max(hit.ingress);
         o.out.mask |= 1 << (other_mat as u32 % 32);
+        o.out.wake |= hit.wakes;
     }
 }
 
@@ -213,6 +229,13 @@ impl<'g, const HEAT: bool> PairKernel for Kernel<'g, HEAT> {
         &me.hot
     }
 
+    /// A sleeper with nothing awake near has no pairs to compute (with heat, it still has
+    /// conductances to sum).
+    #[inline(always)]
+    fn rests(&self, me: &Me<'g>) -> bool {
+        me.cold.asleep && !HEAT
+    }
+
     #[inline(always)]
     fn pair(&self, me: &Me<'g>, j: usize, h: &Hot) -> Option<PairHit> {
         // The cold half is looked up (and bounds-checked) only past the distance test.
@@ -236,6 +259,7 @@ impl<'g, const HEAT: bool> PairKernel for Kernel<'g, HEAT> {
         acc.out.ingress = acc.out.ingress.max(mine.out.ingress);
         acc.out.conduct += mine.out.conduct;
         acc.out.mask |= mine.out.mask;
+        acc.out.wake |= mine.out.wake;
     }
 
     #[inline(always)]
@@ -249,7 +273,11 @@ impl<'g, const HEAT: bool> PairKernel for Kernel<'g, HEAT> {
 impl Contacts {
     pub fn run(&mut self, grid: &Grid, table: &MaterialTable, params: &ContactParams) {
         self.fill_pairs(table, params);
-        let law = Law { damping_less_visc: params.damping - params.viscosity, visc: params.viscosity };
+        let law = Law {
+            damping_less_visc: params.damping - params.viscosity,
+            visc: params.viscosity,
+            wake_step2: params.wake_step2,
+        };
         let (pairs, inv_dt2) = (&self.pairs, params.inv_dt2);
         let (acc, out) = (&mut self.acc, &mut self.out);
         if params.heat {

@@ -10,6 +10,7 @@
 use super::config::Parallelism;
 use super::material::{MAX_MATERIALS, MaterialTable, Phase};
 use super::par::for_chunks;
+use super::sleep;
 use super::store::Particles;
 use glam::Vec2;
 
@@ -38,6 +39,8 @@ pub struct Cold {
     pub id: u32,
     pub mat: u8,
     pub pinned: bool,
+    /// Asleep (sleep.rs): stays put this substep.
+    pub asleep: bool,
 }
 
 /// Per-substep inputs of the grid build.
@@ -52,6 +55,9 @@ pub struct GridInput<'a> {
     pub interactor_t: f32,
     pub substeps: u32,
     pub reorder: bool,
+    /// Still ticks before sleeping (0: never); `sleepers`: how many sleep now.
+    pub sleep_after: u8,
+    pub sleepers: usize,
     pub par: Parallelism,
 }
 
@@ -74,6 +80,8 @@ pub struct Grid {
     pub(crate) cold: Vec<Cold>,
     /// Temperature by sorted index (heat and interactor passes).
     pub(crate) temp: Vec<f32>,
+    /// Per cell, whether it holds an awake particle; empty while nothing sleeps.
+    awake: Vec<bool>,
     keys: Vec<u32>,
     cursor: Vec<u32>,
     scratch: Reorder,
@@ -84,6 +92,15 @@ pub struct Grid {
 pub struct RowCache {
     key: Option<u32>,
     rows: [(usize, usize); 3],
+    dormant: bool,
+}
+
+impl RowCache {
+    /// No awake particle in the 3x3 cells of the last cell looked up (false while nothing
+    /// sleeps).
+    pub fn dormant(&self) -> bool {
+        self.dormant
+    }
 }
 
 /// Spare arrays for reordering the store, one per element type (kept between ticks).
@@ -147,10 +164,22 @@ impl Grid {
     pub fn neighbours_cached(&self, k: usize, cache: &mut RowCache) -> [(usize, usize); 4] {
         let key = self.skey[k];
         if cache.key != Some(key) {
-            *cache = RowCache { key: Some(key), rows: self.cell_rows(key as usize) };
+            let dormant = self.dormant_around(key as usize);
+            *cache = RowCache { key: Some(key), rows: self.cell_rows(key as usize), dormant };
         }
         let [up, (a, b), down] = cache.rows;
         [up, (a, k), (k + 1, b), down]
+    }
+
+    /// True when no cell of the 3x3 around `key` holds an awake particle.
+    fn dormant_around(&self, key: usize) -> bool {
+        if self.awake.is_empty() {
+            return false;
+        }
+        let (cx, cy) = (key % self.gw, key / self.gw);
+        let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(self.gw - 1));
+        let (y0, y1) = (cy.saturating_sub(1), (cy + 1).min(self.gh - 1));
+        (y0..=y1).all(|y| !self.awake[y * self.gw + x0..=y * self.gw + x1].iter().any(|&a| a))
     }
 
     fn cell_rows(&self, key: usize) -> [(usize, usize); 3] {
@@ -187,6 +216,23 @@ impl Grid {
             self.reorder(p, input.par);
         }
         self.fill_bodies(p, input);
+        self.mark_awake_cells(input);
+    }
+
+    /// Which cells hold an awake particle (a gather over each cell's sorted range), while any
+    /// particle sleeps.
+    fn mark_awake_cells(&mut self, input: &GridInput) {
+        self.awake.clear();
+        if input.sleepers == 0 {
+            return;
+        }
+        self.awake.resize(self.gw * self.gh, false);
+        let (start, cold) = (&self.start, &self.cold);
+        for_chunks(input.par, self.awake.as_mut_slice(), |s, out: &mut [bool]| {
+            for (c, a) in (s..).zip(out.iter_mut()) {
+                *a = cold[start[c] as usize..start[c + 1] as usize].iter().any(|b| !b.asleep);
+            }
+        });
     }
 
     fn counting_sort(&mut self, n: usize) {
@@ -271,7 +317,8 @@ impl Grid {
                 let core = m.radius + if m.interactor { bias } else { 0.0 };
                 let reach = if m.interactor { core } else { m.reach };
                 hot[k] = Hot { x: pos.x, y: pos.y, radius: m.radius + bias, reach };
-                cold[k] = Cold { vel, core, id: p.handle[i], mat, pinned: m.rigid };
+                let asleep = sleep::asleep(p.flags[i], input.sleep_after);
+                cold[k] = Cold { vel, core, id: p.handle[i], mat, pinned: m.rigid, asleep };
                 temp[k] = p.temperature[i];
             }
         });

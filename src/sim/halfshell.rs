@@ -34,6 +34,9 @@ pub trait PairKernel: Sync {
     fn me(&self, k: usize) -> Self::Me;
     /// What the distance test reads of `me`.
     fn hot<'m>(&self, me: &'m Self::Me) -> &'m Hot;
+    /// `me` needs no pairs when no awake particle is near (a sleeper, for the contact stage:
+    /// sleep.rs); its sum then stays empty.
+    fn rests(&self, me: &Self::Me) -> bool;
     /// The pair of `me` with sorted index `j` (its `Hot` given); `None` if they do not interact.
     fn pair(&self, me: &Self::Me, j: usize, h: &Hot) -> Option<Self::Hit>;
     /// Adds the hit to `me`'s side.
@@ -101,6 +104,10 @@ pub fn run<K: PairKernel>(
         for k in s..e {
             let me = kernel.me(k);
             let [up, left, right, down] = g.neighbours_cached(k, &mut cache);
+            if cache.dormant() && kernel.rests(&me) {
+                // Nothing awake within reach: no particle of the block paired with `k` either.
+                continue;
+            }
             let mut mine = K::Acc::default();
             // Lower indices inside the block were paired with `k` when they were `me`.
             visit::<K, false>(kernel, g, &me, (up.0, up.1.min(s)), &mut mine, acc, s);

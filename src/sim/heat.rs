@@ -88,6 +88,12 @@ impl<'g> PairKernel for Exchange<'g> {
         &me.hot
     }
 
+    /// Sleepers exchange heat like everyone else.
+    #[inline(always)]
+    fn rests(&self, _: &Me<'g>) -> bool {
+        false
+    }
+
     #[inline(always)]
     fn pair(&self, me: &Me<'g>, j: usize, h: &Hot) -> Option<f32> {
         let reach = me.hot.reach + h.reach;

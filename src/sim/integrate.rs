@@ -15,6 +15,7 @@ use super::config::{Parallelism, SimConfig};
 use super::contact::ContactOut;
 use super::material::{MAX_MATERIALS, MaterialTable};
 use super::par::for_chunks;
+use super::sleep;
 use super::store::Particles;
 use crate::field::SignedField;
 use glam::Vec2;
@@ -152,11 +153,13 @@ pub fn run(
         };
     }
     let (expand, contract) = ((cfg.bias_expand * dt).min(1.0), (cfg.bias_contract * dt).min(1.0));
-    let mats = &p.material;
-    let data =
-        (p.pos.as_mut_slice(), (p.vel.as_mut_slice(), (p.bias.as_mut_slice(), p.impact.as_mut_slice())));
-    type Chunk<'c> = (&'c mut [Vec2], (&'c mut [Vec2], (&'c mut [f32], &'c mut [f32])));
-    for_chunks(ip.par, data, |s, (pos, (vel, (bias, impact))): Chunk| {
+    let (mats, sleep_after) = (&p.material, cfg.sleep_after);
+    let data = (
+        p.pos.as_mut_slice(),
+        (p.vel.as_mut_slice(), (p.bias.as_mut_slice(), (p.impact.as_mut_slice(), p.flags.as_mut_slice()))),
+    );
+    type Chunk<'c> = (&'c mut [Vec2], (&'c mut [Vec2], (&'c mut [f32], (&'c mut [f32], &'c mut [u8]))));
+    for_chunks(ip.par, data, |s, (pos, (vel, (bias, (impact, flags)))): Chunk| {
         let (mats, inv) = (&mats[s..s + pos.len()], &inv[s..s + pos.len()]);
         for k in 0..pos.len() {
             let m = consts[mats[k].index() % MAX_MATERIALS];
@@ -164,6 +167,14 @@ pub fn run(
                 continue;
             }
             let c = contacts[inv[k] as usize];
+            if sleep::asleep(flags[k], sleep_after) {
+                // A sleeper stays put; touched hard, it moves from the next substep on, when
+                // all its pairs count again (sleep.rs).
+                if c.wake {
+                    flags[k] = sleep::woken(flags[k]);
+                }
+                continue;
+            }
             let x = pos[k];
             let free = vel[k] * m.carry + m.fall;
             let disp = clamp_len(free + c.accel * accel_factor, m.max_step);

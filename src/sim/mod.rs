@@ -23,6 +23,7 @@ mod near4;
 mod par;
 mod react;
 pub mod scenes;
+mod sleep;
 pub mod stage;
 mod step;
 pub mod store;

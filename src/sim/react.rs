@@ -11,6 +11,7 @@ use super::config::Parallelism;
 use super::contact::ContactOut;
 use super::material::{MaterialId, MaterialTable};
 use super::par::for_chunks;
+use super::sleep;
 use super::store::{Particles, flag};
 use glam::Vec2;
 
@@ -126,6 +127,7 @@ impl React {
                 let m = table.get(new);
                 if new != old {
                     mat[k] = new;
+                    flags[k] = sleep::woken(flags[k]);
                     temp[k] = m.temperature(h[k]);
                     life[k] = m.lifetime.unwrap_or(f32::INFINITY);
                     if m.rigid || table.get(old).rigid {

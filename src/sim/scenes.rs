@@ -93,6 +93,35 @@ pub fn dam_break(n: usize) -> Scene {
     s
 }
 
+/// Tanks: resting columns 100 layers deep and 20 wide, side by side in boxes of their own,
+/// about `n` particles in all. They settle as the 100-layer hard case does, then sleep: the
+/// scene that shows what a settled region costs.
+pub fn tanks(n: usize) -> Scene {
+    let (layers, width) = (100, 20);
+    let count = n.div_ceil(layers * width).max(1);
+    let inner_w = hex_width(width).ceil() as u32;
+    let inner_h = (layers as f32 * ROW * 1.1 + 8.0) as u32;
+    let pitch = inner_w + WALL;
+    let mut s = empty(
+        "tanks",
+        count as u32 * pitch + WALL,
+        inner_h + 2 * WALL,
+        SimConfig::default(),
+        count * layers * width,
+    );
+    let mut walls = s.world.walls().clone();
+    for t in 1..count as u32 {
+        walls.fill_rect(Rect { x0: t * pitch, y0: 0, x1: t * pitch + WALL, y1: inner_h + 2 * WALL }, true);
+    }
+    s.world.set_walls(walls);
+    let fy = floor_y(s.interior);
+    for t in 0..count as u32 {
+        let x0 = (WALL + t * pitch) as f32 + R;
+        hex_block(&mut s.world, mat("water"), x0, fy, width, layers, None);
+    }
+    s
+}
+
 /// Two hex-packed water blocks mirrored about the box's centre line, `cols` x `rows` each
 /// (hex, not square, stacking: a square-stacked column buckles, an instability that amplifies
 /// rounding-level differences between the sides into a sideways collapse).
@@ -117,11 +146,13 @@ pub fn dam_break_mirror(cols: usize, rows: usize) -> Scene {
     s
 }
 
-/// A resting column `layers` deep and `width` particles wide in a box that fits it exactly.
+/// A resting column `layers` deep and `width` particles wide in a box that fits it exactly
+/// (with room for a few more particles: tests drop some onto it).
 pub fn column(layers: usize, width: usize) -> Scene {
     let inner_w = hex_width(width).ceil() as u32;
     let inner_h = (layers as f32 * ROW * 1.1 + 8.0) as u32;
-    let mut s = empty("column", inner_w + 2 * WALL, inner_h + 2 * WALL, SimConfig::default(), layers * width);
+    let capacity = layers * width + 64;
+    let mut s = empty("column", inner_w + 2 * WALL, inner_h + 2 * WALL, SimConfig::default(), capacity);
     let (x0, fy) = (s.interior.x0 as f32 + R, floor_y(s.interior));
     hex_block(&mut s.world, mat("water"), x0, fy, width, layers, None);
     s

@@ -11,6 +11,7 @@ use super::heat::HeatParams;
 use super::integrate::{self, IntegrateParams};
 use super::material::{MAX_MATERIALS, Phase};
 use super::react::ReactParams;
+use super::sleep::{self, RestParams};
 use super::stage::Stage;
 use super::world::ParticleWorld;
 use std::time::Instant;
@@ -42,6 +43,7 @@ impl ParticleWorld {
             self.dt_prev = dt;
         }
         self.timed(Stage::Compact, |w| w.compact_pass());
+        self.timed(Stage::Compact, |w| w.sleep_pass(dt));
         self.timed(Stage::Events, |w| w.events_pass());
         self.thermal_dirty = heat;
         self.tick += 1;
@@ -115,6 +117,8 @@ impl ParticleWorld {
             interactor_t: (substep + 1) as f32 / substeps as f32,
             substeps,
             reorder: substep == 0,
+            sleep_after: self.config.sleep_after,
+            sleepers: self.sleepers,
             par: self.config.parallelism,
         };
         self.grid.build(&mut self.particles, &input);
@@ -128,6 +132,7 @@ impl ParticleWorld {
             viscosity: c.pair_viscosity,
             inv_dt2: 1.0 / (dt * dt),
             heat,
+            wake_step2: (c.wake_speed * dt).powi(2),
             par: c.parallelism,
         };
         self.contacts.run(&self.grid, &self.table, &params);
@@ -175,6 +180,21 @@ impl ParticleWorld {
         if dead > 0 || self.events.reactions.iter().any(|&c| c > 0) || !self.events.explosions.is_empty() {
             compact::recount(&self.particles, &mut self.counts);
         }
+    }
+
+    /// Counts still ticks; settled particles fall asleep (sleep.rs).
+    fn sleep_pass(&mut self, dt: f32) {
+        let mut present = [false; MAX_MATERIALS];
+        for (id, _) in self.table.iter() {
+            present[id.index()] = self.counts[id.index()] > 0;
+        }
+        let may_sleep = sleep::sleepers(&self.table, &present);
+        let rp = RestParams {
+            sleep_after: self.config.sleep_after,
+            still_step2: (self.config.still_speed * dt).powi(2),
+            par: self.config.parallelism,
+        };
+        self.sleepers = sleep::count_rest(&mut self.particles, &may_sleep, &rp);
     }
 
     fn events_pass(&mut self) {

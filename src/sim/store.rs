@@ -14,6 +14,19 @@ pub mod flag {
     pub const DEAD: u8 = 1;
     /// An explosive that went off this tick.
     pub const DETONATED: u8 = 2;
+    /// The upper six bits count the ticks a particle has been still (sleep.rs), up to 63.
+    const REST_SHIFT: u32 = 2;
+    pub const REST_MAX: u8 = u8::MAX >> REST_SHIFT;
+
+    /// Ticks still, from a particle's flags.
+    pub fn rest(flags: u8) -> u8 {
+        flags >> REST_SHIFT
+    }
+
+    /// `flags` with the still counter set to `ticks` (at most `REST_MAX`).
+    pub fn with_rest(flags: u8, ticks: u8) -> u8 {
+        (flags & (u8::MAX >> (8 - REST_SHIFT))) | (ticks.min(REST_MAX) << REST_SHIFT)
+    }
 }
 
 /// A stable reference to a particle: valid until it is despawned or deleted.
@@ -119,7 +132,7 @@ pub const BYTES_PER_PARTICLE: usize = 3 * size_of::<Vec2>() // pos, vel, uv
     + 4 * size_of::<f32>() // bias, enthalpy, temperature, life
     + size_of::<f32>() // impact
     + size_of::<MaterialId>()
-    + size_of::<u8>() // flags
+    + size_of::<u8>() // flags (and the still counter)
     + size_of::<u32>() // handle index
     + size_of::<Entry>();
 

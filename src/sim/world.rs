@@ -12,6 +12,7 @@ use super::heat::Heat;
 use super::interactor::{InteractorContacts, Interactors};
 use super::material::{MaterialId, MaterialTable, Phase};
 use super::react::{React, ReactOutput};
+use super::sleep;
 use super::stage::StageTimes;
 use super::store::{Handle, NewParticle, Particles};
 use crate::field::testmaps::SplitMix64;
@@ -70,6 +71,8 @@ pub struct ParticleWorld {
     pub(crate) spawned: u64,
     /// Enthalpy changed outside the heat stage (laser, blast): check phases next tick.
     pub(crate) thermal_dirty: bool,
+    /// Particles asleep after the last tick (sleep.rs).
+    pub(crate) sleepers: usize,
 }
 
 /// The fixed flow-uv of the n-th spawned particle: the first SplitMix64 output seeded with n
@@ -109,6 +112,7 @@ impl ParticleWorld {
             refused: 0,
             spawned: 0,
             thermal_dirty: false,
+            sleepers: 0,
         }
     }
 
@@ -271,12 +275,25 @@ impl ParticleWorld {
             }
         }
         self.field.update_window(&self.walls, rect);
+        self.wake_all();
         spawned
     }
 
     pub fn set_walls(&mut self, walls: WallMap) {
         self.field = SignedField::exact(&walls);
         self.walls = walls;
+        self.wake_all();
+    }
+
+    /// Wakes every sleeping particle (walls changed under them).
+    fn wake_all(&mut self) {
+        sleep::wake_all(&mut self.particles);
+        self.sleepers = 0;
+    }
+
+    /// Particles asleep after the last tick (settled, and left out of most of the step).
+    pub fn sleepers(&self) -> usize {
+        self.sleepers
     }
 
     pub fn walls(&self) -> &WallMap {
