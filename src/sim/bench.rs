@@ -129,7 +129,7 @@ fn settled(opts: &BenchOpts) -> Vec<SimBenchRow> {
     rows
 }
 
-/// The 100-layer column settled 600 ticks at each knob setting, 2 threads.
+/// The 100-layer column settled 600 ticks at each knob setting, 2 threads, sleeping off.
 fn sweep(opts: &BenchOpts) -> Vec<SimBenchRow> {
     let settle = BenchOpts { warmup: 600, ..opts.clone() };
     let mut rows = Vec::new();
@@ -140,6 +140,8 @@ fn sweep(opts: &BenchOpts) -> Vec<SimBenchRow> {
             c.substeps = substeps;
             c.bias_expand = expand;
             c.bias_contract = 4.0 * expand;
+            // The solver's own accuracy: a sleeping column would read as exactly at rest.
+            c.sleep_after = 0;
             let knob = format!("substeps {substeps}, bias rate {expand}/s");
             rows.push(in_pool(2, || measure(s, 2, &settle, knob)));
         }
