@@ -8,7 +8,8 @@
 //! from their stable ids, never NaN.
 //!
 //! Each pair is computed once inside a block and both sides take their share (halfshell.rs:
-//! deterministic at any thread count); accelerations are summed in f64 (`ContactAcc`).
+//! deterministic at any thread count); accelerations are summed in f64 (`ContactAcc`). Pairs of
+//! two sleepers are skipped, and a touch fast enough wakes a sleeper (sleep.rs).
 
 use super::config::Parallelism;
 use super::grid::{Cold, Grid, Hot};
@@ -123,6 +124,7 @@ struct Law {
     damping_less_visc: f32,
     /// Fraction of the relative velocity removed (viscosity).
     visc: f32,
+    /// Squared relative displacement per substep of a touch that wakes a sleeper.
     wake_step2: f32,
 }
 

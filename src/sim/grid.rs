@@ -285,6 +285,8 @@ impl Grid {
     fn fill_bodies(&mut self, p: &Particles, input: &GridInput) {
         let n = p.len();
         self.hot.resize(n + HOT_PAD, NEVER_NEAR);
+        // (After a shrink the tail still holds old particles.)
+        self.hot[n..].fill(NEVER_NEAR);
         self.cold.resize(n, Cold::default());
         self.temp.resize(n, 0.0);
         let mut mats = [MatBody::default(); MAX_MATERIALS];
