@@ -19,11 +19,13 @@ pub mod push_out;
 mod seeds;
 pub mod signed;
 pub mod testmaps;
+pub mod tiles;
 pub mod wallmap;
 
 pub use meijster::Meijster;
 pub use push_out::{PushOut, Surface};
 pub use signed::{BRIGHTNESS_RANGE_PX, DEFAULT_MAX_DIST, SignedField, UNCLAMPED};
+pub use tiles::Tiles;
 pub use wallmap::{FieldError, MAX_SIDE, Rect, WallMap};
 
 /// The CPU methods, each producing a field clamped only at width + height (so they compare).

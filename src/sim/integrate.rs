@@ -17,7 +17,7 @@ use super::material::{MAX_MATERIALS, MaterialTable};
 use super::par::for_chunks;
 use super::sleep;
 use super::store::Particles;
-use crate::field::SignedField;
+use crate::field::{SignedField, Tiles};
 use glam::Vec2;
 
 pub struct IntegrateParams<'a> {
@@ -25,6 +25,7 @@ pub struct IntegrateParams<'a> {
     pub dt_prev: f32,
     pub config: &'a SimConfig,
     pub field: &'a SignedField,
+    pub tiles: &'a Tiles,
     pub par: Parallelism,
 }
 
@@ -73,25 +74,28 @@ impl WallHits {
 }
 
 /// True when the pixel under `x` is farther than `radius` plus a pixel diagonal from any
-/// wall, so no push-out can be needed (one read instead of a push-out query).
+/// wall, so no push-out can be needed: first from the coarse tiles (they stay in cache), then,
+/// near walls, from the pixel itself. The same answer as the pixel alone (a clear tile is clear
+/// at every pixel).
 #[inline]
-fn clear_of_walls(field: &SignedField, x: Vec2, radius: f32) -> bool {
+fn clear_of_walls(field: &SignedField, tiles: &Tiles, x: Vec2, radius: f32) -> bool {
     if !(x.x >= 0.0 && x.y >= 0.0) {
         return false;
     }
     // Truncation is the floor for non-negative x (and a cast, where `floor` is a libm call on
     // baseline x86-64); `as` saturates, so huge values land outside the map below.
     let (px, py) = (x.x as u32, x.y as u32);
-    px < field.width() && py < field.height() && field.distance_at(px, py) < -(radius + 1.5)
+    let margin = radius + 1.5;
+    px < field.width()
+        && py < field.height()
+        && (tiles.clear(px, py, margin) || field.distance_at(px, py) < -margin)
 }
 
-/// Moves `x` out of the walls; returns the new position and the walls touched.
+/// Moves `x` out of the walls (a position `clear_of_walls` did not clear); returns the new
+/// position and the walls touched.
 #[inline]
 pub fn resolve_walls(field: &SignedField, mut x: Vec2, radius: f32) -> (Vec2, WallHits) {
     let mut hits = WallHits::default();
-    if clear_of_walls(field, x, radius) {
-        return (x, hits);
-    }
     for _ in 0..WALL_PASSES {
         match field.push_out(x, radius) {
             Some(po) if po.depth > 0.0 => {
@@ -178,7 +182,7 @@ pub fn run(
             let x = pos[k];
             let free = vel[k] * m.carry + m.fall;
             let disp = clamp_len(free + c.accel * accel_factor, m.max_step);
-            let v = if clear_of_walls(ip.field, x + disp, m.radius) {
+            let v = if clear_of_walls(ip.field, ip.tiles, x + disp, m.radius) {
                 // No wall within reach: the velocity is the displacement as computed
                 // (re-deriving it from two rounded positions would bring back the
                 // cancellation error).

@@ -152,6 +152,7 @@ impl ParticleWorld {
             dt_prev: self.dt_prev,
             config: &self.config,
             field: &self.field,
+            tiles: &self.tiles,
             par: self.config.parallelism,
         };
         integrate::run(&mut self.particles, &self.grid.inv, &self.contacts.out, &self.table, &ip);

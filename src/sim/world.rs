@@ -16,7 +16,7 @@ use super::sleep;
 use super::stage::StageTimes;
 use super::store::{Handle, NewParticle, Particles};
 use crate::field::testmaps::SplitMix64;
-use crate::field::{Rect, SignedField, WallMap};
+use crate::field::{Rect, SignedField, Tiles, WallMap};
 use glam::Vec2;
 use std::fmt;
 
@@ -54,6 +54,8 @@ pub struct ParticleWorld {
     pub(crate) table: MaterialTable,
     pub(crate) walls: WallMap,
     pub(crate) field: SignedField,
+    /// The field's coarse clearance (the integrate stage's first wall test).
+    pub(crate) tiles: Tiles,
     pub(crate) config: SimConfig,
     pub(crate) particles: Particles,
     pub(crate) grid: Grid,
@@ -90,12 +92,14 @@ impl ParticleWorld {
         capacity: usize,
     ) -> ParticleWorld {
         let field = SignedField::exact(&walls);
+        let tiles = Tiles::new(&field);
         let dt_prev = config.tick_dt() / config.substeps.max(1) as f32;
         let n = materials.len();
         ParticleWorld {
             table: materials,
             walls,
             field,
+            tiles,
             config,
             particles: Particles::with_capacity(capacity),
             grid: Grid::default(),
@@ -275,12 +279,15 @@ impl ParticleWorld {
             }
         }
         self.field.update_window(&self.walls, rect);
+        let (w, h) = (self.walls.width(), self.walls.height());
+        self.tiles.update(&self.field, rect.grow_clipped(self.field.max_dist(), w, h));
         self.wake_all();
         spawned
     }
 
     pub fn set_walls(&mut self, walls: WallMap) {
         self.field = SignedField::exact(&walls);
+        self.tiles = Tiles::new(&self.field);
         self.walls = walls;
         self.wake_all();
     }
