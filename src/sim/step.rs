@@ -1,6 +1,7 @@
 //! One tick of the particle world, as the pipeline of the seed's job chain (collision and
 //! repulsion, Verlet update, deletion, grid; DESIGN.md "The particle step"):
-//! per substep grid -> contact -> heat -> integrate -> react, then compact -> events once per
+//! per substep grid -> contact -> integrate -> react, with heat after contact in the last
+//! substep only (one exchange over the whole tick), then compact -> sleep -> events once per
 //! tick, each under its own timer. Only what the scene needs runs (no heat pass without a
 //! temperature spread among conducting materials, no reaction pass without a reactive pair).
 
@@ -31,10 +32,13 @@ impl ParticleWorld {
         let heat = self.needs_heat();
         let react = self.react_plan(dt, heat);
         for s in 0..substeps {
+            // Heat moves slowly next to the contact forces, and the exchange is stable at any
+            // step (its rate clamp): one exchange per tick, over the tick, in the last substep.
+            let heat_now = heat && s + 1 == substeps;
             self.timed(Stage::Grid, |w| w.grid_pass(s, substeps));
-            self.timed(Stage::Contact, |w| w.contact_pass(dt, heat));
-            if heat {
-                self.timed(Stage::Heat, |w| w.heat_pass(dt));
+            self.timed(Stage::Contact, |w| w.contact_pass(dt, heat_now));
+            if heat_now {
+                self.timed(Stage::Heat, |w| w.heat_pass(tick_dt));
             }
             self.timed(Stage::Integrate, |w| w.integrate_pass(dt));
             if react.any() {
