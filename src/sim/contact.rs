@@ -195,14 +195,23 @@ pub struct ContactAcc {
 }
 
 #[inline(always)]
-fn add(o: &mut ContactAcc, hit: &PairHit, force: Vec2, other_mat: u8) {
-    o.out.conduct += hit.conduct;
-    if hit.touching {
+fn add<const HEAT: bool>(o: &mut ContactAcc, hit: &PairHit, force: Vec2, other_mat: u8) {
+    if HEAT {
+        o.out.conduct += hit.conduct;
+    }
+    if !HEAT || hit.touching {
         o.accel += force.as_dvec2();
-        o.out.ingress = o.out.ingress.max(hit.ingress);
+        o.out.ingress = deeper(o.out.ingress, hit.ingress);
         o.out.mask |= 1 << (other_mat as u32 % 32);
         o.out.wake |= hit.wakes;
     }
+}
+
+/// The larger ingression: a plain comparison (one `maxss`), where `f32::max`'s NaN rules cost
+/// five more instructions per pair; ingressions are never NaN (positions are finite).
+#[inline(always)]
+fn deeper(a: f32, b: f32) -> f32 {
+    if b > a { b } else { a }
 }
 
 /// The contact stage as a half-shell kernel (halfshell.rs).
@@ -247,18 +256,18 @@ impl<'g, const HEAT: bool> PairKernel for Kernel<'g, HEAT> {
 
     #[inline(always)]
     fn mine(&self, _: &Me<'g>, acc: &mut ContactAcc, hit: &PairHit) {
-        add(acc, hit, hit.force * hit.share_me, hit.other_mat);
+        add::<HEAT>(acc, hit, hit.force * hit.share_me, hit.other_mat);
     }
 
     #[inline(always)]
     fn theirs(&self, me: &Me<'g>, acc: &mut ContactAcc, hit: &PairHit) {
-        add(acc, hit, hit.force * -hit.share_other, me.cold.mat);
+        add::<HEAT>(acc, hit, hit.force * -hit.share_other, me.cold.mat);
     }
 
     #[inline(always)]
     fn merge(&self, acc: &mut ContactAcc, mine: ContactAcc) {
         acc.accel += mine.accel;
-        acc.out.ingress = acc.out.ingress.max(mine.out.ingress);
+        acc.out.ingress = deeper(acc.out.ingress, mine.out.ingress);
         acc.out.conduct += mine.out.conduct;
         acc.out.mask |= mine.out.mask;
         acc.out.wake |= mine.out.wake;
