@@ -39,7 +39,7 @@ pub fn woken(flags: u8) -> u8 {
 }
 
 /// Which materials may sleep in a scene whose present materials are `present`.
-pub fn sleepers(table: &MaterialTable, present: &[bool; MAX_MATERIALS]) -> [bool; MAX_MATERIALS] {
+pub fn may_sleep(table: &MaterialTable, present: &[bool; MAX_MATERIALS]) -> [bool; MAX_MATERIALS] {
     let mut reacts = [false; MAX_MATERIALS];
     for r in table.reactions() {
         if present[r.a.index()] && present[r.b.index()] {

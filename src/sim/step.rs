@@ -193,7 +193,7 @@ impl ParticleWorld {
         for (id, _) in self.table.iter() {
             present[id.index()] = self.counts[id.index()] > 0;
         }
-        let may_sleep = sleep::sleepers(&self.table, &present);
+        let may_sleep = sleep::may_sleep(&self.table, &present);
         let rp = RestParams {
             sleep_after: self.config.sleep_after,
             still_step2: (self.config.still_speed * dt).powi(2),
