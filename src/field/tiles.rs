@@ -2,8 +2,9 @@
 //! it (the pixel nearest to a wall, or deepest in one). A point whose tile maximum is below
 //! `-m` is farther than `m` from every wall, and the answer comes from an array 256 times smaller
 //! than the field: small enough to stay in cache while the particle step sweeps the map, where
-//! the field's rows are not (the integrate stage's one field read per particle was most of its
-//! time). Conservative: "clear" here implies clear at the pixel; otherwise ask the pixel.
+//! the field's rows are not (perf put about half of the integrate stage's samples on its one
+//! field read per particle). Conservative: "clear" here implies clear at the pixel; otherwise
+//! ask the pixel.
 
 use super::signed::SignedField;
 use super::wallmap::Rect;
