@@ -298,17 +298,21 @@ impl Grid {
                 rigid: m.rigid,
             };
         }
-        let perm = &self.perm;
+        // Sliced to one length, so one bounds check on a slot covers every array.
+        let (pos, vel, bias, flags) = (&p.pos[..n], &p.vel[..n], &p.bias[..n], &p.flags[..n]);
+        let (material, handle, temperature) = (&p.material[..n], &p.handle[..n], &p.temperature[..n]);
+        let perm = &self.perm[..n];
         let t = input.interactor_t;
         let inv_substeps = 1.0 / input.substeps as f32;
         let out = (&mut self.hot[..n], (self.cold.as_mut_slice(), self.temp.as_mut_slice()));
         type Chunk<'c> = (&'c mut [Hot], (&'c mut [Cold], &'c mut [f32]));
         for_chunks(input.par, out, |s, (hot, (cold, temp)): Chunk| {
-            for (k, &i) in perm[s..s + hot.len()].iter().enumerate() {
+            let bodies = hot.iter_mut().zip(cold.iter_mut().zip(temp.iter_mut()));
+            for ((hot, (cold, temp)), &i) in bodies.zip(&perm[s..]) {
                 let i = i as usize;
-                let mat = p.material[i].0;
+                let mat = material[i].0;
                 let m = mats[mat as usize % MAX_MATERIALS];
-                let (mut pos, mut vel, bias) = (p.pos[i], p.vel[i], p.bias[i]);
+                let (mut pos, mut vel, bias) = (pos[i], vel[i], bias[i]);
                 if m.interactor {
                     // Interactors sweep this tick's move (`vel`) over the substeps.
                     pos -= vel * (1.0 - t);
@@ -318,10 +322,10 @@ impl Grid {
                 }
                 let core = m.radius + if m.interactor { bias } else { 0.0 };
                 let reach = if m.interactor { core } else { m.reach };
-                hot[k] = Hot { x: pos.x, y: pos.y, radius: m.radius + bias, reach };
-                let asleep = sleep::asleep(p.flags[i], input.sleep_after);
-                cold[k] = Cold { vel, core, id: p.handle[i], mat, pinned: m.rigid, asleep };
-                temp[k] = p.temperature[i];
+                *hot = Hot { x: pos.x, y: pos.y, radius: m.radius + bias, reach };
+                let asleep = sleep::asleep(flags[i], input.sleep_after);
+                *cold = Cold { vel, core, id: handle[i], mat, pinned: m.rigid, asleep };
+                *temp = temperature[i];
             }
         });
     }

@@ -164,8 +164,12 @@ pub fn run(
     );
     type Chunk<'c> = (&'c mut [Vec2], (&'c mut [Vec2], (&'c mut [f32], (&'c mut [f32], &'c mut [u8]))));
     for_chunks(ip.par, data, |s, (pos, (vel, (bias, (impact, flags)))): Chunk| {
-        let (mats, inv) = (&mats[s..s + pos.len()], &inv[s..s + pos.len()]);
-        for k in 0..pos.len() {
+        // Every slice cut to the chunk's length: one bounds check on `k` covers them all.
+        let len = pos.len();
+        let (mats, inv) = (&mats[s..s + len], &inv[s..s + len]);
+        let (vel, bias, impact, flags) =
+            (&mut vel[..len], &mut bias[..len], &mut impact[..len], &mut flags[..len]);
+        for k in 0..len {
             let m = consts[mats[k].index() % MAX_MATERIALS];
             if m.rigid {
                 continue;
