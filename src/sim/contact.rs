@@ -15,6 +15,7 @@ use super::config::Parallelism;
 use super::grid::{Cold, Grid, Hot};
 use super::halfshell::{self, PairKernel};
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable};
+use super::near4::PairGeometry;
 use glam::{DVec2, Vec2};
 
 #[derive(Clone, Copy, Debug, Default)]
@@ -37,6 +38,10 @@ pub struct ContactParams {
     pub viscosity: f32,
     pub inv_dt2: f32,
     pub heat: bool,
+    /// A reaction's two sides are present: record the materials each particle touches.
+    pub touched: bool,
+    /// Something sleeps: skip pairs of two sleepers and record wake-ups.
+    pub sleepers: bool,
     /// Squared relative displacement per substep (px²) of a touch that wakes a sleeper.
     pub wake_step2: f32,
     pub par: Parallelism,
@@ -135,31 +140,28 @@ struct Law {
 /// `n (push (touch - d) - (damping - visc) rel_n) - visc rel`, which is
 /// `n push (touch - d) - damping rel_n n - visc (rel - rel_n n)` with four fewer products.
 /// Antisymmetric to the last bit (swapping the pair flips `n` and `rel` exactly and keeps
-/// `rel_n`). Candidates are filtered by squared distance first, so a pair that does not touch
-/// costs five flops, no square root and no read of its cold half.
+/// `rel_n`). Sleepers are looked at only while something sleeps (`SLEEP`). Only near
+/// candidates come here (near4.rs filters them, four at a time, and gives their distance and
+/// direction), so a pair that does not touch never reads its cold half.
 #[inline(always)]
-fn pair<'g, const HEAT: bool>(
+fn pair<'g, const HEAT: bool, const SLEEP: bool>(
     me: &Me,
     law: Law,
     h: &Hot,
+    geo: PairGeometry,
     other: impl FnOnce() -> &'g Cold,
 ) -> Option<PairHit> {
-    let (dx, dy) = (me.hot.x - h.x, me.hot.y - h.y);
-    let d2 = dx * dx + dy * dy;
     let touch = me.hot.radius + h.radius;
     let cut = if HEAT { me.hot.reach + h.reach } else { touch };
-    if d2 >= cut * cut {
-        return None;
-    }
     let c = other();
     // Two sleepers stay put: no force between them (with heat, only the conductance counts,
     // for the heat stage's rate clamp).
-    let both_asleep = me.cold.asleep && c.asleep;
+    let both_asleep = SLEEP && me.cold.asleep && c.asleep;
     if both_asleep && !HEAT {
         return None;
     }
     let pc = &me.row[c.mat as usize % MAX_MATERIALS];
-    let d = d2.sqrt();
+    let d = geo.d;
     let conduct = if HEAT { pc.conductance * (1.0 - d / cut) } else { 0.0 };
     let (share_me, share_other, other_mat) = (pc.share_ab, pc.share_ba, c.mat);
     if HEAT && (d >= touch || both_asleep) {
@@ -174,12 +176,12 @@ fn pair<'g, const HEAT: bool>(
             wakes: false,
         });
     }
-    let n = if d > 1e-6 { Vec2::new(dx, dy) / d } else { tie_break(me.cold.id, c.id) };
+    let n = if d > 1e-6 { geo.n } else { tie_break(me.cold.id, c.id) };
     let rel = me.cold.vel - c.vel;
     let rel_n = rel.dot(n);
     let force = n * (pc.push * (touch - d) - law.damping_less_visc * rel_n) - rel * law.visc;
     let ingress = me.cold.core + c.core - d;
-    let wakes = rel.length_squared() > law.wake_step2;
+    let wakes = SLEEP && rel.length_squared() > law.wake_step2;
     Some(PairHit { force, ingress, conduct, share_me, share_other, other_mat, touching: true, wakes })
 }
 
@@ -194,16 +196,27 @@ pub struct ContactAcc {
     accel: DVec2,
 }
 
+/// Only what the scene needs is summed: the touched materials with `TOUCHED`, wake-ups with
+/// `SLEEP` (8 % off the contact stage of the one-liquid bench scenes, interleaved runs).
 #[inline(always)]
-fn add<const HEAT: bool>(o: &mut ContactAcc, hit: &PairHit, force: Vec2, other_mat: u8) {
+fn add<const HEAT: bool, const TOUCHED: bool, const SLEEP: bool>(
+    o: &mut ContactAcc,
+    hit: &PairHit,
+    force: Vec2,
+    other_mat: u8,
+) {
     if HEAT {
         o.out.conduct += hit.conduct;
     }
     if !HEAT || hit.touching {
         o.accel += force.as_dvec2();
         o.out.ingress = deeper(o.out.ingress, hit.ingress);
-        o.out.mask |= 1 << (other_mat as u32 % 32);
-        o.out.wake |= hit.wakes;
+        if TOUCHED {
+            o.out.mask |= 1 << (other_mat as u32 % 32);
+        }
+        if SLEEP {
+            o.out.wake |= hit.wakes;
+        }
     }
 }
 
@@ -214,20 +227,24 @@ fn deeper(a: f32, b: f32) -> f32 {
     if b > a { b } else { a }
 }
 
-/// The contact stage as a half-shell kernel (halfshell.rs).
-struct Kernel<'g, const HEAT: bool> {
+/// The contact stage as a half-shell kernel (halfshell.rs), with heat conductances (`HEAT`),
+/// touched materials (`TOUCHED`) and sleepers (`SLEEP`) only where the substep needs them.
+struct Kernel<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> {
     grid: &'g Grid,
     pairs: &'g [PairRow],
     law: Law,
     inv_dt2: f32,
 }
 
-impl<'g, const HEAT: bool> PairKernel for Kernel<'g, HEAT> {
+impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
+    for Kernel<'g, HEAT, TOUCHED, SLEEP>
+{
     type Acc = ContactAcc;
     type Out = ContactOut;
     type Me = Me<'g>;
     type Hit = PairHit;
     const BY_REACH: bool = HEAT;
+    const NORMALS: bool = true;
 
     #[inline(always)]
     fn me(&self, k: usize) -> Me<'g> {
@@ -244,24 +261,24 @@ impl<'g, const HEAT: bool> PairKernel for Kernel<'g, HEAT> {
     /// conductances to sum).
     #[inline(always)]
     fn rests(&self, me: &Me<'g>) -> bool {
-        me.cold.asleep && !HEAT
+        SLEEP && me.cold.asleep && !HEAT
     }
 
     #[inline(always)]
-    fn pair(&self, me: &Me<'g>, j: usize, h: &Hot) -> Option<PairHit> {
+    fn pair(&self, me: &Me<'g>, j: usize, h: &Hot, geo: PairGeometry) -> Option<PairHit> {
         // The cold half is looked up (and bounds-checked) only past the distance test.
         let cold = &self.grid.cold;
-        pair::<HEAT>(me, self.law, h, || &cold[j])
+        pair::<HEAT, SLEEP>(me, self.law, h, geo, || &cold[j])
     }
 
     #[inline(always)]
     fn mine(&self, _: &Me<'g>, acc: &mut ContactAcc, hit: &PairHit) {
-        add::<HEAT>(acc, hit, hit.force * hit.share_me, hit.other_mat);
+        add::<HEAT, TOUCHED, SLEEP>(acc, hit, hit.force * hit.share_me, hit.other_mat);
     }
 
     #[inline(always)]
     fn theirs(&self, me: &Me<'g>, acc: &mut ContactAcc, hit: &PairHit) {
-        add::<HEAT>(acc, hit, hit.force * -hit.share_other, me.cold.mat);
+        add::<HEAT, TOUCHED, SLEEP>(acc, hit, hit.force * -hit.share_other, me.cold.mat);
     }
 
     #[inline(always)]
@@ -289,13 +306,25 @@ impl Contacts {
             visc: params.viscosity,
             wake_step2: params.wake_step2,
         };
-        let (pairs, inv_dt2) = (&self.pairs, params.inv_dt2);
-        let (acc, out) = (&mut self.acc, &mut self.out);
-        if params.heat {
-            halfshell::run(grid, params.par, &Kernel::<true> { grid, pairs, law, inv_dt2 }, acc, out);
-        } else {
-            halfshell::run(grid, params.par, &Kernel::<false> { grid, pairs, law, inv_dt2 }, acc, out);
+        let k = (grid, law, params.inv_dt2, params.par);
+        match (params.heat, params.touched, params.sleepers) {
+            (false, false, false) => self.run_kernel::<false, false, false>(k),
+            (false, false, true) => self.run_kernel::<false, false, true>(k),
+            (false, true, false) => self.run_kernel::<false, true, false>(k),
+            (false, true, true) => self.run_kernel::<false, true, true>(k),
+            (true, false, false) => self.run_kernel::<true, false, false>(k),
+            (true, false, true) => self.run_kernel::<true, false, true>(k),
+            (true, true, false) => self.run_kernel::<true, true, false>(k),
+            (true, true, true) => self.run_kernel::<true, true, true>(k),
         }
+    }
+
+    fn run_kernel<const HEAT: bool, const TOUCHED: bool, const SLEEP: bool>(
+        &mut self,
+        (grid, law, inv_dt2, par): (&Grid, Law, f32, Parallelism),
+    ) {
+        let kernel = Kernel::<HEAT, TOUCHED, SLEEP> { grid, pairs: &self.pairs, law, inv_dt2 };
+        halfshell::run(grid, par, &kernel, &mut self.acc, &mut self.out);
     }
 
     fn fill_pairs(&mut self, t: &MaterialTable, p: &ContactParams) {

@@ -1,15 +1,16 @@
 //! Half-shell pair traversal shared by the contact and heat stages (the seed's "same algorithm
 //! we use for force of repulsion" for heat; Newton's third law as in molecular dynamics'
 //! half neighbour lists). The particles are cut into fixed blocks of sorted indices whose size
-//! depends on the particle count only (`block_size`). Inside a block every pair is visited once
-//! and both sides take their share; a pair across a block boundary is visited by each block for
-//! its own particle. A block writes only its own slots, so between blocks this is a gather, and
-//! because the blocks never depend on the thread count, neither does any sum. Kernels sum their
-//! floats in f64 where the order of arrival would otherwise show in the last bits.
+//! depends on the particle count only (`block_size`). A pair inside a block or across the
+//! boundary to the next block is visited once and both sides take their share; the blocks run
+//! in two rounds (even, then odd) so that no two running blocks write the same sums (`run`).
+//! Because the blocks and rounds never depend on the thread count, neither does any sum.
+//! Kernels sum their floats in f64 where the order of arrival would otherwise show in the last
+//! bits.
 
 use super::config::Parallelism;
 use super::grid::{Grid, Hot, RowCache};
-use super::near4::near_mask;
+use super::near4::{Near4, PairGeometry};
 use super::par::for_blocks;
 
 /// Particles per block: a sixteenth of them, so that threads have blocks to share (small
@@ -31,14 +32,17 @@ pub trait PairKernel: Sync {
     type Hit;
     /// Candidates are near within the sum of reaches (else of radii).
     const BY_REACH: bool;
+    /// The pair law needs the pair's unit direction (else its distance only).
+    const NORMALS: bool;
     fn me(&self, k: usize) -> Self::Me;
     /// What the distance test reads of `me`.
     fn hot<'m>(&self, me: &'m Self::Me) -> &'m Hot;
     /// `me` needs no pairs when no awake particle is near (a sleeper, for the contact stage:
     /// sleep.rs); its sum then stays empty.
     fn rests(&self, me: &Self::Me) -> bool;
-    /// The pair of `me` with sorted index `j` (its `Hot` given); `None` if they do not interact.
-    fn pair(&self, me: &Self::Me, j: usize, h: &Hot) -> Option<Self::Hit>;
+    /// The pair of `me` with the near candidate of sorted index `j` (its `Hot` and the pair's
+    /// geometry given); `None` if they do not interact.
+    fn pair(&self, me: &Self::Me, j: usize, h: &Hot, geo: PairGeometry) -> Option<Self::Hit>;
     /// Adds the hit to `me`'s side.
     fn mine(&self, me: &Self::Me, acc: &mut Self::Acc, hit: &Self::Hit);
     /// Adds the hit to the other side (the reaction).
@@ -67,14 +71,19 @@ fn visit<K: PairKernel, const SYM: bool>(
     while j < hi {
         let group = g.hot[j..j + 4].try_into().expect("four candidates");
         let valid = (1u32 << (hi - j).min(4)) - 1;
-        let mut bits = near_mask(kernel.hot(me), group, K::BY_REACH) & valid;
-        while bits != 0 {
-            let k = j + bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            if let Some(hit) = kernel.pair(me, k, &g.hot[k]) {
-                kernel.mine(me, mine, &hit);
-                if SYM {
-                    kernel.theirs(me, &mut out[k - s], &hit);
+        let near = Near4::test(kernel.hot(me), group, K::BY_REACH);
+        let mut bits = near.bits & valid;
+        if bits != 0 {
+            let geo = near.geometry(K::NORMALS);
+            while bits != 0 {
+                let lane = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let k = j + lane;
+                if let Some(hit) = kernel.pair(me, k, &g.hot[k], geo.lane(lane)) {
+                    kernel.mine(me, mine, &hit);
+                    if SYM {
+                        kernel.theirs(me, &mut out[k - s], &hit);
+                    }
                 }
             }
         }
@@ -83,9 +92,14 @@ fn visit<K: PairKernel, const SYM: bool>(
 }
 
 /// Runs `kernel` over every pair within the grid's neighbour rows; `out[k]` ends as the
-/// finished sum of sorted index `k`'s pairs (`acc` is the scratch of the sums). A block's sums
-/// are complete when the block ends (it visits its cross-block pairs itself), so each block
-/// finishes its own particles: no second pass.
+/// finished sum of sorted index `k`'s pairs (`acc` is the scratch of the sums).
+///
+/// A pair inside a block, or across the boundary to the next block, is computed once, by the
+/// block of its lower index, which writes both sides: so a block's pass writes its own and the
+/// next block's sums. The even blocks run first, each with the block after it, then the odd
+/// ones: no two blocks of a round touch the same sums, and the order in which sums receive
+/// their terms is the same at any thread count. Only a pair that skips a whole block (a cell
+/// row longer than a block) is visited from both sides, each taking its own share.
 pub fn run<K: PairKernel>(
     g: &Grid,
     par: Parallelism,
@@ -94,32 +108,136 @@ pub fn run<K: PairKernel>(
     out: &mut Vec<K::Out>,
 ) {
     let n = g.len();
+    let block = block_size(n);
     acc.resize(n, K::Acc::default());
     out.resize(n, K::Out::default());
-    let data = (acc.as_mut_slice(), out.as_mut_slice());
-    for_blocks(par, block_size(n), data, |s, (acc, out): (&mut [K::Acc], &mut [K::Out])| {
-        let e = s + acc.len();
-        acc.fill(K::Acc::default());
-        let mut cache = RowCache::default();
-        for k in s..e {
-            let me = kernel.me(k);
-            let [up, left, right, down] = g.neighbours_cached(k, &mut cache);
-            if cache.dormant() && kernel.rests(&me) {
-                // Nothing awake within reach: no particle of the block paired with `k` either.
-                continue;
+    for round in 0..2 {
+        let from = (round * block).min(n);
+        let data = (&mut acc[from..], &mut out[from..]);
+        for_blocks(par, 2 * block, data, |s, (sums, out): (&mut [K::Acc], &mut [K::Out])| {
+            let s = from + s;
+            if round == 0 {
+                // The even round is the first to touch these sums.
+                sums.fill(K::Acc::default());
             }
-            let mut mine = K::Acc::default();
-            // Lower indices inside the block were paired with `k` when they were `me`.
-            visit::<K, false>(kernel, g, &me, (up.0, up.1.min(s)), &mut mine, acc, s);
-            visit::<K, false>(kernel, g, &me, (left.0, left.1.min(s)), &mut mine, acc, s);
-            visit::<K, true>(kernel, g, &me, (right.0, right.1.min(e)), &mut mine, acc, s);
-            visit::<K, false>(kernel, g, &me, (right.0.max(e), right.1), &mut mine, acc, s);
-            visit::<K, true>(kernel, g, &me, (down.0, down.1.min(e)), &mut mine, acc, s);
-            visit::<K, false>(kernel, g, &me, (down.0.max(e), down.1), &mut mine, acc, s);
-            kernel.merge(&mut acc[k - s], mine);
+            visit_block(kernel, g, s, block, sums);
+            // What is complete now: after the odd round, both blocks (the first of them was
+            // given its share by the block before it in the even round); after the even
+            // round, the first block only (no block before it).
+            let done = if round == 1 {
+                sums.len()
+            } else if s == 0 {
+                block.min(sums.len())
+            } else {
+                0
+            };
+            for (k, (o, a)) in (s..).zip(out[..done].iter_mut().zip(&sums[..done])) {
+                *o = kernel.finish(k, a);
+            }
+        });
+    }
+}
+
+/// The pairs of the block starting at sorted index `s`; `sums` are the sums of it and of the
+/// block after it.
+fn visit_block<K: PairKernel>(kernel: &K, g: &Grid, s: usize, block: usize, sums: &mut [K::Acc]) {
+    let e = (s + block).min(g.len());
+    // Pairs with the block before are that block's; pairs past the next block are visited
+    // from both sides.
+    let (before, past) = (s.saturating_sub(block), s + sums.len());
+    let mut cache = RowCache::default();
+    for k in s..e {
+        let me = kernel.me(k);
+        let [up, left, right, down] = g.neighbours_cached(k, &mut cache);
+        if cache.dormant() && kernel.rests(&me) {
+            // Nothing awake within reach: no particle paired with `k` either.
+            continue;
         }
-        for (k, (o, a)) in (s..).zip(out.iter_mut().zip(acc.iter())) {
-            *o = kernel.finish(k, a);
+        let mut mine = K::Acc::default();
+        // Lower indices of this block were paired with `k` when they were `me`.
+        visit::<K, false>(kernel, g, &me, (up.0, up.1.min(before)), &mut mine, sums, s);
+        visit::<K, false>(kernel, g, &me, (left.0, left.1.min(before)), &mut mine, sums, s);
+        visit::<K, true>(kernel, g, &me, (right.0, right.1.min(past)), &mut mine, sums, s);
+        visit::<K, false>(kernel, g, &me, (right.0.max(past), right.1), &mut mine, sums, s);
+        visit::<K, true>(kernel, g, &me, (down.0, down.1.min(past)), &mut mine, sums, s);
+        visit::<K, false>(kernel, g, &me, (down.0.max(past), down.1), &mut mine, sums, s);
+        kernel.merge(&mut sums[k - s], mine);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::scenes;
+
+    /// Counts each particle's pairs: every pair must reach both its sides exactly once.
+    struct Count<'g>(&'g Grid);
+
+    impl PairKernel for Count<'_> {
+        type Acc = u32;
+        type Out = u32;
+        type Me = Hot;
+        type Hit = ();
+        const BY_REACH: bool = false;
+        const NORMALS: bool = false;
+        fn me(&self, k: usize) -> Hot {
+            self.0.hot[k]
         }
-    });
+        fn hot<'m>(&self, me: &'m Hot) -> &'m Hot {
+            me
+        }
+        fn rests(&self, _: &Hot) -> bool {
+            false
+        }
+        fn pair(&self, _: &Hot, _: usize, _: &Hot, _: PairGeometry) -> Option<()> {
+            Some(())
+        }
+        fn mine(&self, _: &Hot, acc: &mut u32, _: &()) {
+            *acc += 1;
+        }
+        fn theirs(&self, _: &Hot, acc: &mut u32, _: &()) {
+            *acc += 1;
+        }
+        fn merge(&self, acc: &mut u32, mine: u32) {
+            *acc += mine;
+        }
+        fn finish(&self, _: usize, acc: &u32) -> u32 {
+            *acc
+        }
+    }
+
+    /// Every pair of the grid within the sum of radii, by brute force (per particle).
+    fn brute_force(g: &Grid) -> Vec<u32> {
+        let hot = &g.hot[..g.len()];
+        let near = |a: &Hot, b: &Hot| {
+            let (dx, dy) = (a.x - b.x, a.y - b.y);
+            dx * dx + dy * dy < (a.radius + b.radius) * (a.radius + b.radius)
+        };
+        hot.iter()
+            .enumerate()
+            .map(|(i, a)| hot.iter().enumerate().filter(|&(j, b)| j != i && near(a, b)).count() as u32)
+            .collect()
+    }
+
+    #[test]
+    fn every_pair_reaches_both_sides_once_across_blocks_and_rounds() {
+        // A deep column (cell rows much shorter than a block) and a wide sheet (cell rows longer
+        // than a block, so pairs also skip whole blocks).
+        for (layers, width) in [(60, 100), (10, 1000)] {
+            let mut s = scenes::column(layers, width);
+            for _ in 0..20 {
+                s.world.step();
+            }
+            let g = &s.world.grid;
+            assert!(g.len() > 2 * block_size(g.len()), "several blocks");
+            let want = brute_force(g);
+            let pairs = want.iter().map(|&c| c as u64).sum::<u64>();
+            assert!(pairs > 3 * g.len() as u64, "a packed scene: {pairs} pair sides");
+            for par in [Parallelism::Serial, Parallelism::Rayon { chunk: 1024 }] {
+                let (mut acc, mut out) = (Vec::new(), Vec::new());
+                run(g, par, &Count(g), &mut acc, &mut out);
+                assert_eq!(out, want, "{layers}x{width}, {par:?}");
+            }
+        }
+    }
 }

@@ -12,6 +12,7 @@ use super::contact::ContactOut;
 use super::grid::{Grid, Hot};
 use super::halfshell::{self, PairKernel};
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable};
+use super::near4::PairGeometry;
 use super::par::for_chunks;
 use super::store::Particles;
 
@@ -71,6 +72,7 @@ impl<'g> PairKernel for Exchange<'g> {
     type Me = Me<'g>;
     type Hit = f32;
     const BY_REACH: bool = true;
+    const NORMALS: bool = false;
 
     #[inline(always)]
     fn me(&self, k: usize) -> Me<'g> {
@@ -95,18 +97,13 @@ impl<'g> PairKernel for Exchange<'g> {
     }
 
     #[inline(always)]
-    fn pair(&self, me: &Me<'g>, j: usize, h: &Hot) -> Option<f32> {
+    fn pair(&self, me: &Me<'g>, j: usize, h: &Hot, geo: PairGeometry) -> Option<f32> {
         let reach = me.hot.reach + h.reach;
-        let (dx, dy) = (me.hot.x - h.x, me.hot.y - h.y);
-        let d2 = dx * dx + dy * dy;
-        if d2 >= reach * reach {
-            return None;
-        }
         let kappa = me.kappa[self.grid.cold[j].mat as usize % MAX_MATERIALS];
         if kappa == 0.0 {
             return None;
         }
-        let w = 1.0 - d2.sqrt() / reach;
+        let w = 1.0 - geo.d / reach;
         Some(kappa * w * (self.grid.temp[j] - me.temp) * me.scale.min(self.scale[j]))
     }
 

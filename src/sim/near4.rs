@@ -1,78 +1,78 @@
 //! The distance test of the pair stages, four candidates at a time: which of four consecutive
-//! candidates lie within the cut of a particle (the sum of radii, or of reaches for heat). Most
+//! candidates lie within the cut of a particle (the sum of radii, or of reaches for heat), and
+//! for a group with any near candidate, the pair geometry of all four lanes at once. Most
 //! candidates of the three neighbour rows do not touch, and whether one does is close to a coin
 //! toss, so a compare-and-branch per candidate was often mispredicted. Here the four squared
-//! distances come from one set of SSE2 operations and the answer is a bit mask: the loop
+//! distances come from one set of vector operations and the answer is a bit mask: the loop
 //! branches once per near candidate. Measured on the `bench sim --quick` scenes (cachegrind's
 //! branch model): 31 % fewer mispredicted branches in the pair stages, the same instruction
 //! count, and the contact stage 5–15 % faster.
 //!
-//! Bit-identical to the scalar test `dx * dx + dy * dy < cut * cut` (the pair law repeats it):
-//! the same IEEE operations in the same order, no fused multiply-add. Other targets run the
-//! scalar form.
+//! The distance and the unit direction of a near pair were a square root and two divisions per
+//! pair, each waiting on the one before; one vector square root and two vector divisions give
+//! them for the whole group (`Near4::geometry`).
+//!
+//! Bit-identical to the scalar forms `dx * dx + dy * dy < cut * cut`, `d2.sqrt()` and
+//! `(dx / d, dy / d)`: the same IEEE operations in the same order, lane by lane, no fused
+//! multiply-add (glam's `Vec4` is SSE2 on x86-64 and scalar elsewhere).
 
 use super::grid::Hot;
+use glam::{Mat4, Vec2, Vec4};
 
-/// Bit `k` set: `group[k]` is within the cut of `me` (radii, or reaches with `by_reach`).
-#[inline(always)]
-pub fn near_mask(me: &Hot, group: &[Hot; 4], by_reach: bool) -> u32 {
-    imp::near_mask(me, group, by_reach)
+/// Four candidates against one particle, a lane per candidate.
+#[derive(Clone, Copy)]
+pub struct Near4 {
+    /// Bit `k` set: candidate `k` is within the cut.
+    pub bits: u32,
+    dx: Vec4,
+    dy: Vec4,
+    d2: Vec4,
 }
 
-#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-mod imp {
-    use super::Hot;
-    use std::arch::x86_64::{
-        __m128, _mm_add_ps, _mm_cmplt_ps, _mm_load_ps, _mm_movehl_ps, _mm_movelh_ps, _mm_movemask_ps,
-        _mm_mul_ps, _mm_set1_ps, _mm_sub_ps, _mm_unpackhi_ps, _mm_unpacklo_ps,
-    };
+/// The geometry of the four pairs of a group (meaningless in lanes that are not near).
+pub struct Geometry {
+    d: [f32; 4],
+    nx: [f32; 4],
+    ny: [f32; 4],
+}
 
-    // A `Hot` is exactly one aligned vector: (x, y, radius, reach).
-    const _: () = assert!(size_of::<Hot>() == 16 && align_of::<Hot>() == 16);
+/// One pair's geometry: distance, and the direction from the candidate to the particle.
+#[derive(Clone, Copy, Debug)]
+pub struct PairGeometry {
+    pub d: f32,
+    /// `(dx, dy) / d`: not finite for coincident particles (the pair law tie-breaks those).
+    pub n: Vec2,
+}
 
+impl Near4 {
+    /// Tests the group `group` against `me` (radii, or reaches with `by_reach`).
     #[inline(always)]
-    pub fn near_mask(me: &Hot, group: &[Hot; 4], by_reach: bool) -> u32 {
-        let p = group.as_ptr() as *const f32;
-        // SAFETY: `group` is four `Hot`s, each 16 bytes of four f32 at a 16-byte boundary (the
-        // const assertion above; `Hot` is `repr(C, align(16))`), so the four aligned loads
-        // read exactly `group`. The other intrinsics need only SSE and SSE2, which this module
-        // is compiled for (`target_feature = "sse2"`, part of every x86-64 target).
-        unsafe {
-            let [a, b, c, d]: [__m128; 4] = [0, 4, 8, 12].map(|k| _mm_load_ps(p.add(k)));
-            // Transposed: a vector per field across the four candidates.
-            let (ab_lo, cd_lo) = (_mm_unpacklo_ps(a, b), _mm_unpacklo_ps(c, d));
-            let (ab_hi, cd_hi) = (_mm_unpackhi_ps(a, b), _mm_unpackhi_ps(c, d));
-            let xs = _mm_movelh_ps(ab_lo, cd_lo);
-            let ys = _mm_movehl_ps(cd_lo, ab_lo);
-            let sizes = if by_reach { _mm_movehl_ps(cd_hi, ab_hi) } else { _mm_movelh_ps(ab_hi, cd_hi) };
-            let dx = _mm_sub_ps(_mm_set1_ps(me.x), xs);
-            let dy = _mm_sub_ps(_mm_set1_ps(me.y), ys);
-            let d2 = _mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy));
-            let cut = _mm_add_ps(_mm_set1_ps(if by_reach { me.reach } else { me.radius }), sizes);
-            _mm_movemask_ps(_mm_cmplt_ps(d2, _mm_mul_ps(cut, cut))) as u32
-        }
+    pub fn test(me: &Hot, group: &[Hot; 4], by_reach: bool) -> Self {
+        let [a, b, c, d] = group.map(|h| Vec4::new(h.x, h.y, h.radius, h.reach));
+        // Transposed: a vector per field across the four candidates.
+        let t = Mat4::from_cols(a, b, c, d).transpose();
+        let sizes = if by_reach { t.w_axis } else { t.z_axis };
+        let dx = Vec4::splat(me.x) - t.x_axis;
+        let dy = Vec4::splat(me.y) - t.y_axis;
+        let d2 = dx * dx + dy * dy;
+        let cut = Vec4::splat(if by_reach { me.reach } else { me.radius }) + sizes;
+        Self { bits: d2.cmplt(cut * cut).bitmask(), dx, dy, d2 }
+    }
+
+    /// Distances of the four lanes, and with `normals` their unit directions.
+    #[inline(always)]
+    pub fn geometry(&self, normals: bool) -> Geometry {
+        let d = self.d2.sqrt();
+        let (nx, ny) =
+            if normals { ((self.dx / d).to_array(), (self.dy / d).to_array()) } else { ([0.0; 4], [0.0; 4]) };
+        Geometry { d: d.to_array(), nx, ny }
     }
 }
 
-#[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-mod imp {
-    pub use super::scalar::near_mask;
-}
-
-/// The scalar form (other targets, and the reference the tests compare with).
-#[cfg_attr(all(target_arch = "x86_64", target_feature = "sse2"), allow(dead_code))]
-mod scalar {
-    use super::Hot;
-
+impl Geometry {
     #[inline(always)]
-    pub fn near_mask(me: &Hot, group: &[Hot; 4], by_reach: bool) -> u32 {
-        let mut bits = 0;
-        for (k, h) in group.iter().enumerate() {
-            let (dx, dy) = (me.x - h.x, me.y - h.y);
-            let cut = if by_reach { me.reach + h.reach } else { me.radius + h.radius };
-            bits |= ((dx * dx + dy * dy < cut * cut) as u32) << k;
-        }
-        bits
+    pub fn lane(&self, k: usize) -> PairGeometry {
+        PairGeometry { d: self.d[k], n: Vec2::new(self.nx[k], self.ny[k]) }
     }
 }
 
@@ -81,8 +81,23 @@ mod tests {
     use super::*;
     use crate::field::testmaps::SplitMix64;
 
+    /// The scalar forms the pair laws used before (the reference).
+    fn scalar(me: &Hot, group: &[Hot; 4], by_reach: bool) -> (u32, [PairGeometry; 4]) {
+        let mut bits = 0;
+        let geo = std::array::from_fn(|k| {
+            let h = &group[k];
+            let (dx, dy) = (me.x - h.x, me.y - h.y);
+            let cut = if by_reach { me.reach + h.reach } else { me.radius + h.radius };
+            let d2 = dx * dx + dy * dy;
+            bits |= ((d2 < cut * cut) as u32) << k;
+            let d = d2.sqrt();
+            PairGeometry { d, n: Vec2::new(dx, dy) / d }
+        });
+        (bits, geo)
+    }
+
     #[test]
-    fn matches_the_scalar_test_bit_for_bit() {
+    fn matches_the_scalar_forms_bit_for_bit() {
         let mut rng = SplitMix64::new(7);
         let mut f = |scale: f32| (rng.next_u64() >> 40) as f32 / (1u64 << 24) as f32 * scale;
         let mut near = 0;
@@ -91,8 +106,14 @@ mod tests {
             let me = hot();
             let group = [hot(), hot(), hot(), hot()];
             for by_reach in [false, true] {
-                let bits = near_mask(&me, &group, by_reach);
-                assert_eq!(bits, scalar::near_mask(&me, &group, by_reach));
+                let test = Near4::test(&me, &group, by_reach);
+                let (bits, want) = scalar(&me, &group, by_reach);
+                assert_eq!(test.bits, bits);
+                let geo = test.geometry(true);
+                for (k, w) in want.iter().enumerate() {
+                    let g = geo.lane(k);
+                    assert_eq!([g.d, g.n.x, g.n.y].map(f32::to_bits), [w.d, w.n.x, w.n.y].map(f32::to_bits));
+                }
                 near += bits.count_ones();
             }
         }
@@ -105,7 +126,7 @@ mod tests {
         let me = Hot { x: 1.0, y: 1.0, radius: 2.0, reach: 3.0 };
         let pad = Hot { x: f32::NAN, y: f32::NAN, radius: f32::NAN, reach: f32::NAN };
         let group = [me, pad, me, pad];
-        assert_eq!(near_mask(&me, &group, false), 0b0101);
-        assert_eq!(near_mask(&me, &group, true), 0b0101);
+        assert_eq!(Near4::test(&me, &group, false).bits, 0b0101);
+        assert_eq!(Near4::test(&me, &group, true).bits, 0b0101);
     }
 }

@@ -36,7 +36,7 @@ impl ParticleWorld {
             // step (its rate clamp): one exchange per tick, over the tick, in the last substep.
             let heat_now = heat && s + 1 == substeps;
             self.timed(Stage::Grid, |w| w.grid_pass(s, substeps));
-            self.timed(Stage::Contact, |w| w.contact_pass(dt, heat_now));
+            self.timed(Stage::Contact, |w| w.contact_pass(dt, heat_now, react.reactions));
             if heat_now {
                 self.timed(Stage::Heat, |w| w.heat_pass(tick_dt));
             }
@@ -128,7 +128,7 @@ impl ParticleWorld {
         self.grid.build(&mut self.particles, &input);
     }
 
-    fn contact_pass(&mut self, dt: f32, heat: bool) {
+    fn contact_pass(&mut self, dt: f32, heat: bool, touched: bool) {
         let c = &self.config;
         let params = ContactParams {
             stiffness: c.stiffness,
@@ -136,6 +136,8 @@ impl ParticleWorld {
             viscosity: c.pair_viscosity,
             inv_dt2: 1.0 / (dt * dt),
             heat,
+            touched,
+            sleepers: self.sleepers > 0,
             wake_step2: (c.wake_speed * dt).powi(2),
             par: c.parallelism,
         };
