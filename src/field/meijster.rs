@@ -172,7 +172,7 @@ fn transform(
 /// Column pass for one strip: per pixel, the nearest row of the other kind in its column
 /// (ties to the upper row), limited to the window and to the clamp. Branch-free lanes of i16
 /// so the compiler vectorises across the strip.
-fn column_strip(walls: &WallMap, win: Rect, clamp: u32, strip: usize, out: &mut [u16]) {
+pub(super) fn column_strip(walls: &WallMap, win: Rect, clamp: u32, strip: usize, out: &mut [u16]) {
     let w = walls.width() as usize;
     let sx0 = win.x0 as usize + strip * STRIP;
     let lanes = STRIP.min(win.x1 as usize - sx0);
