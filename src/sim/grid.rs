@@ -249,13 +249,13 @@ impl Grid {
         self.cursor.extend_from_slice(&self.start[..cells]);
         self.perm.resize(n, 0);
         self.inv.resize(n, 0);
-        self.skey.resize(n, 0);
+        // The serial part of the build: only the scatter of `perm` (the sorted cells are
+        // gathered in parallel with the bodies).
         for (i, (&c, inv)) in self.keys.iter().zip(self.inv.iter_mut()).enumerate() {
             let k = self.cursor[c as usize];
             self.cursor[c as usize] += 1;
             self.perm[k as usize] = i as u32;
             *inv = k;
-            self.skey[k as usize] = c;
         }
     }
 
@@ -272,14 +272,21 @@ impl Grid {
         permute(par, &mut p.impact, perm, &mut s.f);
         permute(par, &mut p.flags, perm, &mut s.u8s);
         permute(par, &mut p.handle, perm, &mut s.u32s);
+        // The cells move with the particles (`fill_bodies` gathers them by slot).
+        permute(par, &mut self.keys, perm, &mut s.u32s);
         permute(par, &mut p.material, perm, &mut s.mats);
         for (i, &h) in p.handle.iter().enumerate() {
             p.handles.set_slot(h, i);
         }
-        for (i, (a, b)) in self.perm.iter_mut().zip(self.inv.iter_mut()).enumerate() {
-            *a = i as u32;
-            *b = i as u32;
-        }
+        for_chunks(
+            par,
+            (self.perm.as_mut_slice(), self.inv.as_mut_slice()),
+            |s, (a, b): (&mut [u32], &mut [u32])| {
+                for (i, (a, b)) in (s as u32..).zip(a.iter_mut().zip(b.iter_mut())) {
+                    (*a, *b) = (i, i);
+                }
+            },
+        );
     }
 
     fn fill_bodies(&mut self, p: &Particles, input: &GridInput) {
@@ -289,6 +296,7 @@ impl Grid {
         self.hot[n..].fill(NEVER_NEAR);
         self.cold.resize(n, Cold::default());
         self.temp.resize(n, 0.0);
+        self.skey.resize(n, 0);
         let mut mats = [MatBody::default(); MAX_MATERIALS];
         for (id, m) in input.table.iter() {
             mats[id.index()] = MatBody {
@@ -304,12 +312,15 @@ impl Grid {
         let perm = &self.perm[..n];
         let t = input.interactor_t;
         let inv_substeps = 1.0 / input.substeps as f32;
-        let out = (&mut self.hot[..n], (self.cold.as_mut_slice(), self.temp.as_mut_slice()));
-        type Chunk<'c> = (&'c mut [Hot], (&'c mut [Cold], &'c mut [f32]));
-        for_chunks(input.par, out, |s, (hot, (cold, temp)): Chunk| {
-            let bodies = hot.iter_mut().zip(cold.iter_mut().zip(temp.iter_mut()));
-            for ((hot, (cold, temp)), &i) in bodies.zip(&perm[s..]) {
+        let keys = &self.keys[..n];
+        let cells = (self.skey.as_mut_slice(), self.temp.as_mut_slice());
+        let out = (&mut self.hot[..n], (self.cold.as_mut_slice(), cells));
+        type Chunk<'c> = (&'c mut [Hot], (&'c mut [Cold], (&'c mut [u32], &'c mut [f32])));
+        for_chunks(input.par, out, |s, (hot, (cold, (skey, temp))): Chunk| {
+            let bodies = hot.iter_mut().zip(cold.iter_mut().zip(skey.iter_mut().zip(temp.iter_mut())));
+            for ((hot, (cold, (skey, temp))), &i) in bodies.zip(&perm[s..]) {
                 let i = i as usize;
+                *skey = keys[i];
                 let mat = material[i].0;
                 let m = mats[mat as usize % MAX_MATERIALS];
                 let (mut pos, mut vel, bias) = (pos[i], vel[i], bias[i]);

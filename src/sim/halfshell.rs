@@ -277,15 +277,19 @@ mod tests {
             for _ in 0..20 {
                 s.world.step();
             }
-            let g = &s.world.grid;
-            assert!(g.len() > 2 * block_size(g.len()), "several blocks");
-            let want = brute_force(g);
-            let pairs = want.iter().map(|&c| c as u64).sum::<u64>();
-            assert!(pairs > 3 * g.len() as u64, "a packed scene: {pairs} pair sides");
-            for par in [Parallelism::Serial, Parallelism::Rayon { chunk: 1024 }] {
-                let (mut acc, mut out) = (Vec::new(), Vec::new());
-                run(g, par, &Count(g), &mut acc, &mut out);
-                assert_eq!(out, want, "{layers}x{width}, {par:?}");
+            // The grids of a tick's first substep (which reorders the store) and of a later one.
+            for substep in [0, 1] {
+                s.world.grid_pass(substep, 4);
+                let g = &s.world.grid;
+                assert!(g.len() > 2 * block_size(g.len()), "several blocks");
+                let want = brute_force(g);
+                let pairs = want.iter().map(|&c| c as u64).sum::<u64>();
+                assert!(pairs > 3 * g.len() as u64, "a packed scene: {pairs} pair sides");
+                for par in [Parallelism::Serial, Parallelism::Rayon { chunk: 1024 }] {
+                    let (mut acc, mut out) = (Vec::new(), Vec::new());
+                    run(g, par, &Count(g), &mut acc, &mut out);
+                    assert_eq!(out, want, "{layers}x{width}, substep {substep}, {par:?}");
+                }
             }
         }
     }

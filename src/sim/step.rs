@@ -105,7 +105,7 @@ impl ParticleWorld {
         }
     }
 
-    fn grid_pass(&mut self, substep: u32, substeps: u32) {
+    pub(super) fn grid_pass(&mut self, substep: u32, substeps: u32) {
         let bias_max = self.config.bias_max;
         let fluid = self
             .present()
