@@ -1,7 +1,8 @@
 //! Grid stage: stable counting sort of the particles by cell, cell size = the largest interaction
 //! diameter (NUMERICS "Speed reference": one diameter, not the seed's coarse 44x28 grid, which
-//! costs about 5x). At the first substep of a tick the particle arrays themselves are reordered
-//! by cell (and the handles repointed); later substeps sort an index permutation only, and the
+//! costs about 5x). At the first substep of every fourth tick the particle arrays themselves are
+//! reordered by cell (and the handles repointed); other substeps sort an index permutation only
+//! (step.rs, `REORDER_TICKS`), and the
 //! contact stages read a compact, cell-ordered copy of what they need (`Hot` for the distance
 //! test of every candidate, `Cold` for touching pairs), so the three neighbour rows of a
 //! particle are contiguous ranges. All of it is deterministic: a stable sort of integer keys

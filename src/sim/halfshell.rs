@@ -277,9 +277,9 @@ mod tests {
             for _ in 0..20 {
                 s.world.step();
             }
-            // The grids of a tick's first substep (which reorders the store) and of a later one.
-            for substep in [0, 1] {
-                s.world.grid_pass(substep, 4);
+            // A grid that reorders the store and one that sorts indices only.
+            for (substep, reorder) in [(0, true), (1, false)] {
+                s.world.grid_pass(substep, 4, reorder);
                 let g = &s.world.grid;
                 assert!(g.len() > 2 * block_size(g.len()), "several blocks");
                 let want = brute_force(g);

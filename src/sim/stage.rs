@@ -8,7 +8,7 @@ use std::time::Duration;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub enum Stage {
-    /// Counting sort by cell; arrays reordered once per tick.
+    /// Counting sort by cell; arrays reordered every fourth tick.
     Grid,
     /// Gather over neighbour cells: repulsion, bias target, contact masks, interactor contacts.
     Contact,

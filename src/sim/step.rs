@@ -17,6 +17,13 @@ use super::stage::Stage;
 use super::world::ParticleWorld;
 use std::time::Instant;
 
+/// Ticks between reorders of the particle arrays into cell order (the other substeps sort an
+/// index permutation only). Particles move less than a cell per substep, so the arrays stay
+/// nearly in cell order for a few ticks: reordering every fourth tick took the grid stage from
+/// 1.30 to 0.91 ms a frame on the 32,768-particle column at 2 threads (interleaved runs of
+/// `bench sim --quick`), and every eighth tick gained nothing more.
+const REORDER_TICKS: u64 = 4;
+
 impl ParticleWorld {
     /// Runs one 1/60 s tick (all substeps).
     pub fn step(&mut self) {
@@ -35,7 +42,8 @@ impl ParticleWorld {
             // Heat moves slowly next to the contact forces, and the exchange is stable at any
             // step (its rate clamp): one exchange per tick, over the tick, in the last substep.
             let heat_now = heat && s + 1 == substeps;
-            self.timed(Stage::Grid, |w| w.grid_pass(s, substeps));
+            let reorder = s == 0 && self.tick.is_multiple_of(REORDER_TICKS);
+            self.timed(Stage::Grid, |w| w.grid_pass(s, substeps, reorder));
             self.timed(Stage::Contact, |w| w.contact_pass(dt, heat_now, react.reactions));
             if heat_now {
                 self.timed(Stage::Heat, |w| w.heat_pass(tick_dt));
@@ -105,7 +113,7 @@ impl ParticleWorld {
         }
     }
 
-    pub(super) fn grid_pass(&mut self, substep: u32, substeps: u32) {
+    pub(super) fn grid_pass(&mut self, substep: u32, substeps: u32, reorder: bool) {
         let bias_max = self.config.bias_max;
         let fluid = self
             .present()
@@ -120,7 +128,7 @@ impl ParticleWorld {
             bias_max,
             interactor_t: (substep + 1) as f32 / substeps as f32,
             substeps,
-            reorder: substep == 0,
+            reorder,
             sleep_after: self.config.sleep_after,
             sleepers: self.sleepers,
             par: self.config.parallelism,
