@@ -84,7 +84,6 @@ pub struct Grid {
     /// Per cell, whether it holds an awake particle; empty while nothing sleeps.
     awake: Vec<bool>,
     keys: Vec<u32>,
-    cursor: Vec<u32>,
     scratch: Reorder,
 }
 
@@ -236,28 +235,30 @@ impl Grid {
         });
     }
 
+    /// The serial part of the build. Counts land one entry up, so that after the prefix sum
+    /// `start[c + 1]` is where cell c begins and serves as its cursor: when the scatter is done
+    /// it has moved on to where cell c + 1 begins, and `start` is the table of cell starts
+    /// without a separate cursor array. (The sorted cells are gathered with the bodies.)
     fn counting_sort(&mut self, n: usize) {
         let cells = self.gw * self.gh;
-        self.start.clear();
-        self.start.resize(cells + 1, 0);
+        let start = &mut self.start;
+        start.clear();
+        start.resize(cells + 2, 0);
         for &k in &self.keys {
-            self.start[k as usize + 1] += 1;
+            start[k as usize + 2] += 1;
         }
         for c in 0..cells {
-            self.start[c + 1] += self.start[c];
+            start[c + 2] += start[c + 1];
         }
-        self.cursor.clear();
-        self.cursor.extend_from_slice(&self.start[..cells]);
         self.perm.resize(n, 0);
         self.inv.resize(n, 0);
-        // The serial part of the build: only the scatter of `perm` (the sorted cells are
-        // gathered in parallel with the bodies).
         for (i, (&c, inv)) in self.keys.iter().zip(self.inv.iter_mut()).enumerate() {
-            let k = self.cursor[c as usize];
-            self.cursor[c as usize] += 1;
+            let k = start[c as usize + 1];
+            start[c as usize + 1] += 1;
             self.perm[k as usize] = i as u32;
             *inv = k;
         }
+        start.truncate(cells + 1);
     }
 
     /// Applies `perm` to every particle array; afterwards slot == sorted index.
