@@ -202,13 +202,14 @@ impl Grid {
         self.gh = ((input.height / self.cell).ceil() as usize).max(1);
         self.keys.resize(n, 0);
         let (inv_cell, gw, gh, pos) = (1.0 / self.cell, self.gw, self.gh, &p.pos);
-        let (xmax, ymax) = (gw as isize - 1, gh as isize - 1);
+        let (xmax, ymax) = ((gw - 1) as f32, (gh - 1) as f32);
         for_chunks(input.par, self.keys.as_mut_slice(), |s, out: &mut [u32]| {
             for (o, q) in out.iter_mut().zip(&pos[s..]) {
-                // Clamped onto the grid; NaN casts to 0.
-                let cx = ((q.x * inv_cell) as isize).clamp(0, xmax) as usize;
-                let cy = ((q.y * inv_cell) as isize).clamp(0, ymax) as usize;
-                *o = (cy * gw + cx) as u32;
+                // Clamped onto the grid as floats, then truncated (the same cells as truncating
+                // first, in a form the loop vectorises); NaN passes the clamp and casts to 0.
+                let cx = (q.x * inv_cell).clamp(0.0, xmax) as u32;
+                let cy = (q.y * inv_cell).clamp(0.0, ymax) as u32;
+                *o = cy * gw as u32 + cx;
             }
         });
         self.counting_sort(n);
