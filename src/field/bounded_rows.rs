@@ -24,9 +24,8 @@
 //! `base ^ (opp & kind mask)`: one array pair serves both kinds. Columns outside the window
 //! contribute nothing, except the virtual wall frame where the window touches a map edge.
 
-use super::meijster::{NONE16, STRIP};
+use super::meijster::{NONE16, RowInput, STRIP};
 use super::signed::{NO_NEAR, pack, signed_value};
-use super::wallmap::{Rect, WallMap};
 
 /// Largest clamp this stage handles: (D + 1)^2 + D^2 = 545 keys saturate at i16::MAX, which
 /// still reads as beyond D^2 = 256.
@@ -70,54 +69,25 @@ impl BoundedScratch {
 /// pass `cols` of `meijster.rs`: in AVX2 where the CPU has it (integer lanes, so the result is
 /// the same bit for bit; measured at 1024^2 on the cave map, the clamped transform about 20 %
 /// faster), else in the baseline's SSE2.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn row(
-    walls: &WallMap,
-    win: Rect,
-    clamp: u32,
-    cols: &[u16],
-    ly: usize,
-    dist: &mut [f32],
-    near: &mut [u32],
-    sc: &mut BoundedScratch,
-) {
+pub(super) fn row(input: RowInput, dist: &mut [f32], near: &mut [u32], sc: &mut BoundedScratch) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: `row_avx2` needs only AVX2, which the CPU has (detected just above).
-        return unsafe { row_avx2(walls, win, clamp, cols, ly, dist, near, sc) };
+        return unsafe { row_avx2(input, dist, near, sc) };
     }
-    row_in::<SSE2_LANES>(walls, win, clamp, cols, ly, dist, near, sc)
+    row_in::<SSE2_LANES>(input, dist, near, sc)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-fn row_avx2(
-    walls: &WallMap,
-    win: Rect,
-    clamp: u32,
-    cols: &[u16],
-    ly: usize,
-    dist: &mut [f32],
-    near: &mut [u32],
-    sc: &mut BoundedScratch,
-) {
-    row_in::<AVX2_LANES>(walls, win, clamp, cols, ly, dist, near, sc)
+fn row_avx2(input: RowInput, dist: &mut [f32], near: &mut [u32], sc: &mut BoundedScratch) {
+    row_in::<AVX2_LANES>(input, dist, near, sc)
 }
 
 /// The row stage in blocks of `L` pixels (inlined into each instruction set's entry).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn row_in<const L: usize>(
-    walls: &WallMap,
-    win: Rect,
-    clamp: u32,
-    cols: &[u16],
-    ly: usize,
-    dist: &mut [f32],
-    near: &mut [u32],
-    sc: &mut BoundedScratch,
-) {
+fn row_in<const L: usize>(input: RowInput, dist: &mut [f32], near: &mut [u32], sc: &mut BoundedScratch) {
+    let RowInput { walls, win, clamp, cols, ly } = input;
     debug_assert!(clamp <= MAX_CLAMP);
     let (ww, wh, d) = (win.width() as usize, win.height() as usize, clamp as usize);
     let y = win.y0 as i32 + ly as i32;
@@ -247,6 +217,7 @@ mod tests {
     use super::*;
     use crate::field::meijster::column_strip;
     use crate::field::testmaps;
+    use crate::field::wallmap::Rect;
 
     /// The row stage as `row` runs it (AVX2 where the CPU has it) against the baseline's
     /// 32-pixel SSE2 blocks, bit for bit, on whole maps and inner windows (their padding and
@@ -266,9 +237,10 @@ mod tests {
                 sc.reserve(ww);
                 for ly in 0..wh {
                     let (mut dist, mut near) = (vec![0f32; ww], vec![0u32; ww]);
-                    row(&walls, win, clamp, &cols, ly, &mut dist, &mut near, &mut sc);
+                    let input = RowInput { walls: &walls, win, clamp, cols: &cols, ly };
+                    row(input, &mut dist, &mut near, &mut sc);
                     let (mut dist32, mut near32) = (vec![0f32; ww], vec![0u32; ww]);
-                    row_in::<SSE2_LANES>(&walls, win, clamp, &cols, ly, &mut dist32, &mut near32, &mut sc);
+                    row_in::<SSE2_LANES>(input, &mut dist32, &mut near32, &mut sc);
                     assert_eq!(
                         dist.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
                         dist32.iter().map(|v| v.to_bits()).collect::<Vec<_>>()

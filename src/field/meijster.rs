@@ -160,10 +160,11 @@ fn transform(
             }
             for (r, (dist, near)) in dist.chunks_exact_mut(ww).zip(near.chunks_exact_mut(ww)).enumerate() {
                 let ly = block * BLOCK_ROWS + r;
+                let input = RowInput { walls, win, clamp, cols, ly };
                 if bounded {
-                    bounded_rows::row(walls, win, clamp, cols, ly, dist, near, &mut sc.bounded);
+                    bounded_rows::row(input, dist, near, &mut sc.bounded);
                 } else {
-                    row_pass(walls, win, clamp, cols, ly, dist, near, sc);
+                    row_pass(input, dist, near, sc);
                 }
             }
         });
@@ -227,19 +228,21 @@ impl RowScratch {
     }
 }
 
+/// What a row stage reads for one window row: the map, the window, the clamp, the strip-major
+/// column pass and the row's index `ly` in the window.
+#[derive(Clone, Copy)]
+pub(super) struct RowInput<'a> {
+    pub walls: &'a WallMap,
+    pub win: Rect,
+    pub clamp: u32,
+    pub cols: &'a [u16],
+    pub ly: usize,
+}
+
 /// Row pass for window row `ly`: runs of one kind, each with the envelope of its columns'
 /// parabolas plus the two bounding opposite pixels.
-#[allow(clippy::too_many_arguments)]
-fn row_pass(
-    walls: &WallMap,
-    win: Rect,
-    clamp: u32,
-    cols: &[u16],
-    ly: usize,
-    dist: &mut [f32],
-    near: &mut [u32],
-    sc: &mut RowScratch,
-) {
+fn row_pass(input: RowInput, dist: &mut [f32], near: &mut [u32], sc: &mut RowScratch) {
+    let RowInput { walls, win, clamp, cols, ly } = input;
     let (ww, wh) = (win.width() as usize, win.height() as usize);
     let y = win.y0 as i32 + ly as i32;
     let row = &walls.bits()[y as usize * walls.width() as usize + win.x0 as usize..][..ww];
