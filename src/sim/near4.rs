@@ -10,7 +10,9 @@
 //!
 //! The distance and the unit direction of a near pair were a square root and two divisions per
 //! pair, each waiting on the one before; one vector square root and two vector divisions give
-//! them for the whole group (`Near4::geometry`).
+//! them for the whole group (`Near4::geometry`). Measured against the scalar forms: 6 % fewer
+//! mispredicted branches, 1.4 % more instructions, no difference in time (interleaved runs of
+//! `bench sim --quick`); it is kept because it needs no `unsafe` and keeps the pair laws short.
 //!
 //! Bit-identical to the scalar forms `dx * dx + dy * dy < cut * cut`, `d2.sqrt()` and
 //! `(dx / d, dy / d)`: the same IEEE operations in the same order, lane by lane, no fused
