@@ -13,11 +13,12 @@ use super::grid::{Grid, Hot, RowCache};
 use super::near4::{Near4, PairGeometry};
 use super::par::for_blocks;
 
-/// Particles per block: a sixteenth of them, so that threads have blocks to share (small
-/// scenes too), but at least 1,024, several cell rows, so that most pairs are inside one block
-/// (a pair across a boundary costs twice).
+/// Particles per block: a thirty-second of them, so that each round has sixteen pairs of blocks
+/// for the threads to share (measured against a sixteenth: the contact stage 3–7 % faster at 2
+/// threads, the same at 1), but at least 1,024, several cell rows, so that few pairs skip a
+/// whole block (such a pair is computed from both sides).
 fn block_size(n: usize) -> usize {
-    (n / 16).clamp(1024, 32_768)
+    (n / 32).clamp(1024, 32_768)
 }
 
 /// A pairwise stage: what it reads of one particle, what a pair gives, how it accumulates.
