@@ -27,7 +27,7 @@ pub struct HeatParams {
 pub struct Heat {
     /// Rate clamp s_i.
     scale: Vec<f32>,
-    /// Energy received this substep.
+    /// Energy received over the exchange's step (the whole tick: step.rs runs heat once per tick).
     gain: Vec<f32>,
     /// Exchange sums (per dt) while the blocks run.
     sums: Vec<f64>,
@@ -67,7 +67,7 @@ struct Me<'g> {
 
 impl<'g> PairKernel for Exchange<'g> {
     type Acc = f64;
-    /// Energy received this substep.
+    /// Energy received over the exchange's step (the whole tick: step.rs runs heat once per tick).
     type Out = f32;
     type Me = Me<'g>;
     type Hit = f32;
