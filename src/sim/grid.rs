@@ -1,6 +1,8 @@
 //! Grid stage: stable counting sort of the particles by cell, cell size = the largest interaction
-//! diameter (NUMERICS "Speed reference": one diameter, not the seed's coarse 44x28 grid, which
-//! costs about 5x). At the first substep of every fourth tick the particle arrays themselves are
+//! diameter of the substep (NUMERICS "Speed reference": one diameter, not the seed's coarse 44x28
+//! grid, which costs about 5x): the largest contact diameter present, or on the heat substep the
+//! largest reach. A ring of cells that stays empty surrounds the map, so a cell's three
+//! neighbour rows need no clamping. At the first substep of every fourth tick the particle arrays themselves are
 //! reordered by cell (and the handles repointed); other substeps sort an index permutation only
 //! (step.rs, `REORDER_TICKS`), and the
 //! contact stages read a compact, cell-ordered copy of what they need (`Hot` for the distance
@@ -14,6 +16,7 @@ use super::par::for_chunks;
 use super::sleep;
 use super::store::Particles;
 use glam::Vec2;
+use std::sync::atomic::{AtomicU32, Ordering};
 
 /// What the contact test reads of a particle for every candidate pair, in cell order: 16
 /// bytes, so the three neighbour rows are contiguous runs of these and a cache line holds four.
@@ -49,7 +52,8 @@ pub struct GridInput<'a> {
     pub table: &'a MaterialTable,
     pub width: f32,
     pub height: f32,
-    /// Largest `reach` of any particle present.
+    /// Half the cell size: the largest cut radius of this substep's pair tests (the largest
+    /// `reach` on a heat substep, else the largest contact radius, `largest_contact_radius`).
     pub max_reach: f32,
     pub bias_max: f32,
     /// Where interactors are within their per-tick move (0..1].
@@ -87,19 +91,26 @@ pub struct Grid {
     scratch: Reorder,
 }
 
-/// The neighbour rows of the last cell looked up (`Grid::neighbours_cached`).
-#[derive(Clone, Copy, Default)]
-pub struct RowCache {
-    key: Option<u32>,
-    rows: [(usize, usize); 3],
-    dormant: bool,
+/// The cell of a run of consecutive sorted indices: where its particles end, its three
+/// neighbour rows and whether anything in its 3x3 cells is awake (`Grid::cell_at`).
+#[derive(Clone, Copy)]
+pub struct Cell {
+    /// One past the cell's last sorted index.
+    pub end: usize,
+    /// The row above, its own row and the row below: three cells each, as sorted-index ranges.
+    pub rows: [(usize, usize); 3],
+    /// No awake particle in the 3x3 cells (false while nothing sleeps).
+    pub dormant: bool,
 }
 
-impl RowCache {
-    /// No awake particle in the 3x3 cells of the last cell looked up (false while nothing
-    /// sleeps).
-    pub fn dormant(&self) -> bool {
-        self.dormant
+impl Cell {
+    /// The candidate ranges of sorted index `k` of this cell: the row above, its own row left
+    /// of `k`, its own row right of `k`, and the row below. Splitting the own row around `k`
+    /// keeps the self-pair out without a test per candidate.
+    #[inline(always)]
+    pub fn ranges(&self, k: usize) -> [(usize, usize); 4] {
+        let [up, (a, b), down] = self.rows;
+        [up, (a, k), (k + 1, b), down]
     }
 }
 
@@ -144,31 +155,53 @@ fn permute<T: Copy + Send + Sync + Default>(
 const HOT_PAD: usize = 3;
 const NEVER_NEAR: Hot = Hot { x: f32::NAN, y: f32::NAN, radius: f32::NAN, reach: f32::NAN };
 
+/// The largest contact radius (material radius + bias) of any particle that is not an
+/// interactor (those size themselves through their own list). On a substep without heat the
+/// pair tests cut at the sum of contact radii, and the bias of a liquid rarely nears its cap,
+/// so cells sized by this instead of the largest possible reach hold fewer candidates that
+/// cannot touch. A maximum is exact in any order: the chunks meet in one atomic (positive
+/// floats order as their bits do), so the result does not depend on the thread count.
+pub fn largest_contact_radius(p: &Particles, table: &MaterialTable, par: Parallelism) -> f32 {
+    let (mut radius, mut sized) = ([0.0f32; MAX_MATERIALS], [0.0f32; MAX_MATERIALS]);
+    for (id, m) in table.iter() {
+        if m.phase != Phase::Interactor {
+            (radius[id.index()], sized[id.index()]) = (m.radius, 1.0);
+        }
+    }
+    let best = AtomicU32::new(0);
+    for_chunks(par, (p.material.as_slice(), p.bias.as_slice()), |_, (mats, bias): (&[_], &[f32])| {
+        let mut top = 0.0f32;
+        for (m, &b) in mats.iter().zip(&bias[..mats.len()]) {
+            let i = m.index() % MAX_MATERIALS;
+            let r = radius[i] + b * sized[i];
+            // A plain comparison: no NaN rules needed (a NaN bias is never the largest).
+            top = if r > top { r } else { top };
+        }
+        best.fetch_max(top.to_bits(), Ordering::Relaxed);
+    });
+    f32::from_bits(best.into_inner())
+}
+
 impl Grid {
     /// Particles in the grid.
     pub fn len(&self) -> usize {
         self.cold.len()
     }
 
-    /// The candidate ranges of sorted index `k`: the row above, its own row left of `k`, its
-    /// own row right of `k`, and the row below (empty outside the grid). Splitting the own
-    /// row around `k` keeps the self-pair out without a test per candidate.
-    #[inline]
-    pub fn neighbours(&self, k: usize) -> [(usize, usize); 4] {
-        self.neighbours_cached(k, &mut RowCache::default())
+    /// The cell of sorted index `k` (`Cell::ranges` gives `k`'s candidates).
+    #[inline(always)]
+    pub fn cell_at(&self, k: usize) -> Cell {
+        let key = self.skey[k] as usize;
+        Cell {
+            end: self.start[key + 1] as usize,
+            rows: self.cell_rows(key),
+            dormant: self.dormant_around(key),
+        }
     }
 
-    /// `neighbours` for a run of consecutive sorted indices: the three rows of a cell are
-    /// looked up once per cell, not once per particle (about 2.6 particles share one).
-    #[inline]
-    pub fn neighbours_cached(&self, k: usize, cache: &mut RowCache) -> [(usize, usize); 4] {
-        let key = self.skey[k];
-        if cache.key != Some(key) {
-            let dormant = self.dormant_around(key as usize);
-            *cache = RowCache { key: Some(key), rows: self.cell_rows(key as usize), dormant };
-        }
-        let [up, (a, b), down] = cache.rows;
-        [up, (a, k), (k + 1, b), down]
+    /// The candidate ranges of sorted index `k` (`Cell::ranges`).
+    pub fn neighbours(&self, k: usize) -> [(usize, usize); 4] {
+        self.cell_at(k).ranges(k)
     }
 
     /// True when no cell of the 3x3 around `key` holds an awake particle.
@@ -176,39 +209,37 @@ impl Grid {
         if self.awake.is_empty() {
             return false;
         }
-        let (cx, cy) = (key % self.gw, key / self.gw);
-        let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(self.gw - 1));
-        let (y0, y1) = (cy.saturating_sub(1), (cy + 1).min(self.gh - 1));
-        (y0..=y1).all(|y| !self.awake[y * self.gw + x0..=y * self.gw + x1].iter().any(|&a| a))
+        [key - self.gw, key, key + self.gw].iter().all(|&c| !self.awake[c - 1..=c + 1].iter().any(|&a| a))
     }
 
+    /// The three rows of three cells around `key`: no clamping and no division, because the
+    /// cells of particles lie inside a ring of cells that stay empty (`build`).
+    #[inline(always)]
     fn cell_rows(&self, key: usize) -> [(usize, usize); 3] {
-        let (cx, cy) = (key % self.gw, key / self.gw);
-        let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(self.gw - 1));
-        let row = |y: usize| {
-            let base = y * self.gw;
-            (self.start[base + x0] as usize, self.start[base + x1 + 1] as usize)
+        let row = |c: usize| {
+            let starts: &[u32; 4] = self.start[c - 1..c + 3].try_into().expect("four cell starts");
+            (starts[0] as usize, starts[3] as usize)
         };
-        let up = if cy > 0 { row(cy - 1) } else { (0, 0) };
-        let down = if cy + 1 < self.gh { row(cy + 1) } else { (0, 0) };
-        [up, row(cy), down]
+        [row(key - self.gw), row(key), row(key + self.gw)]
     }
 
     /// Sorts `p` by cell; with `reorder`, moves the particle arrays into cell order.
     pub fn build(&mut self, p: &mut Particles, input: &GridInput) {
         let n = p.len();
         self.cell = (2.0 * input.max_reach).max(1.0);
-        self.gw = ((input.width / self.cell).ceil() as usize).max(1);
-        self.gh = ((input.height / self.cell).ceil() as usize).max(1);
+        // A ring of cells that no particle is put in surrounds the map, so every particle's
+        // cell has all eight neighbours (`cell_rows`).
+        self.gw = ((input.width / self.cell).ceil() as usize).max(1) + 2;
+        self.gh = ((input.height / self.cell).ceil() as usize).max(1) + 2;
         self.keys.resize(n, 0);
         let (inv_cell, gw, gh, pos) = (1.0 / self.cell, self.gw, self.gh, &p.pos);
-        let (xmax, ymax) = ((gw - 1) as f32, (gh - 1) as f32);
+        let (xmax, ymax) = ((gw - 3) as f32, (gh - 3) as f32);
         for_chunks(input.par, self.keys.as_mut_slice(), |s, out: &mut [u32]| {
             for (o, q) in out.iter_mut().zip(&pos[s..]) {
                 // Clamped onto the grid as floats, then truncated (the same cells as truncating
                 // first, in a form the loop vectorises); NaN passes the clamp and casts to 0.
-                let cx = (q.x * inv_cell).clamp(0.0, xmax) as u32;
-                let cy = (q.y * inv_cell).clamp(0.0, ymax) as u32;
+                let cx = (q.x * inv_cell).clamp(0.0, xmax) as u32 + 1;
+                let cy = (q.y * inv_cell).clamp(0.0, ymax) as u32 + 1;
                 *o = cy * gw as u32 + cx;
             }
         });
@@ -342,5 +373,58 @@ impl Grid {
                 *temp = temperature[i];
             }
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::scenes;
+
+    #[test]
+    fn largest_contact_radius_is_the_largest_over_the_particles_at_any_chunking() {
+        let mut s = scenes::mixing(3000);
+        for _ in 0..30 {
+            s.world.step();
+        }
+        let (p, table) = (&s.world.particles, s.world.table());
+        let want = p
+            .material
+            .iter()
+            .zip(&p.bias)
+            .filter(|(m, _)| table.get(**m).phase != Phase::Interactor)
+            .map(|(m, b)| table.get(*m).radius + b)
+            .fold(0.0, f32::max);
+        assert!(want > 0.0);
+        for par in [Parallelism::Serial, Parallelism::Rayon { chunk: 7 }, Parallelism::Rayon { chunk: 1024 }]
+        {
+            assert_eq!(largest_contact_radius(p, table, par).to_bits(), want.to_bits(), "{par:?}");
+        }
+    }
+
+    #[test]
+    fn every_particle_lies_inside_the_ring_of_empty_cells() {
+        let mut s = scenes::dam_break(2000);
+        // Some particles pushed off the map on every side (clamped onto its edge cells).
+        let n = s.world.particles.len();
+        for (k, q) in s.world.particles.pos.iter_mut().enumerate().take(8) {
+            *q = [
+                glam::vec2(-50.0, 10.0),
+                glam::vec2(1e6, 10.0),
+                glam::vec2(10.0, -3.0),
+                glam::vec2(10.0, 1e9),
+            ][k % 4];
+        }
+        s.world.grid_pass(1, 4, false, false);
+        let g = &s.world.grid;
+        assert_eq!(g.len(), n);
+        let (gw, gh) = (g.gw, g.gh);
+        for k in 0..n {
+            let key = g.skey[k] as usize;
+            let (cx, cy) = (key % gw, key / gw);
+            assert!(cx >= 1 && cx + 1 < gw && cy >= 1 && cy + 1 < gh, "cell ({cx}, {cy}) of {gw}x{gh}");
+            let [up, own, down] = g.cell_rows(key);
+            assert!(up.0 <= up.1 && own.0 <= k && k < own.1 && down.0 <= down.1);
+        }
     }
 }

@@ -9,7 +9,7 @@
 //! bits.
 
 use super::config::Parallelism;
-use super::grid::{Grid, Hot, RowCache};
+use super::grid::{Grid, Hot};
 use super::near4::{Near4, PairGeometry};
 use super::par::for_blocks;
 
@@ -176,23 +176,29 @@ fn visit_block_in<K: PairKernel>(kernel: &K, g: &Grid, s: usize, block: usize, s
     // Pairs with the block before are that block's; pairs past the next block are visited
     // from both sides.
     let (before, past) = (s.saturating_sub(block), s + sums.len());
-    let mut cache = RowCache::default();
-    for k in s..e {
-        let me = kernel.me(k);
-        let [up, left, right, down] = g.neighbours_cached(k, &mut cache);
-        if cache.dormant() && kernel.rests(&me) {
-            // Nothing awake within reach: no particle paired with `k` either.
-            continue;
+    // Cell by cell: a cell's rows are looked up once for all its particles.
+    let mut k = s;
+    while k < e {
+        let cell = g.cell_at(k);
+        let end = cell.end.min(e);
+        for k in k..end {
+            let me = kernel.me(k);
+            if cell.dormant && kernel.rests(&me) {
+                // Nothing awake within reach: no particle paired with `k` either.
+                continue;
+            }
+            let [up, left, right, down] = cell.ranges(k);
+            let mut mine = K::Acc::default();
+            // Lower indices of this block were paired with `k` when they were `me`.
+            visit::<K, false>(kernel, g, &me, (up.0, up.1.min(before)), &mut mine, sums, s);
+            visit::<K, false>(kernel, g, &me, (left.0, left.1.min(before)), &mut mine, sums, s);
+            visit::<K, true>(kernel, g, &me, (right.0, right.1.min(past)), &mut mine, sums, s);
+            visit::<K, false>(kernel, g, &me, (right.0.max(past), right.1), &mut mine, sums, s);
+            visit::<K, true>(kernel, g, &me, (down.0, down.1.min(past)), &mut mine, sums, s);
+            visit::<K, false>(kernel, g, &me, (down.0.max(past), down.1), &mut mine, sums, s);
+            kernel.merge(&mut sums[k - s], mine);
         }
-        let mut mine = K::Acc::default();
-        // Lower indices of this block were paired with `k` when they were `me`.
-        visit::<K, false>(kernel, g, &me, (up.0, up.1.min(before)), &mut mine, sums, s);
-        visit::<K, false>(kernel, g, &me, (left.0, left.1.min(before)), &mut mine, sums, s);
-        visit::<K, true>(kernel, g, &me, (right.0, right.1.min(past)), &mut mine, sums, s);
-        visit::<K, false>(kernel, g, &me, (right.0.max(past), right.1), &mut mine, sums, s);
-        visit::<K, true>(kernel, g, &me, (down.0, down.1.min(past)), &mut mine, sums, s);
-        visit::<K, false>(kernel, g, &me, (down.0.max(past), down.1), &mut mine, sums, s);
-        kernel.merge(&mut sums[k - s], mine);
+        k = end;
     }
 }
 
@@ -280,7 +286,7 @@ mod tests {
             }
             // A grid that reorders the store and one that sorts indices only.
             for (substep, reorder) in [(0, true), (1, false)] {
-                s.world.grid_pass(substep, 4, reorder);
+                s.world.grid_pass(substep, 4, reorder, false);
                 let g = &s.world.grid;
                 assert!(g.len() > 2 * block_size(g.len()), "several blocks");
                 let want = brute_force(g);

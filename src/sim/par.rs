@@ -23,6 +23,16 @@ impl<T: Send> Split for &mut [T] {
     }
 }
 
+/// Read-only inputs split the same way (for passes that only read the particles).
+impl<T: Sync> Split for &[T] {
+    fn len(&self) -> usize {
+        <[T]>::len(self)
+    }
+    fn split(self, mid: usize) -> (Self, Self) {
+        self.split_at(mid)
+    }
+}
+
 impl<A: Split, B: Split> Split for (A, B) {
     fn len(&self) -> usize {
         debug_assert_eq!(self.0.len(), self.1.len(), "zipped slices differ in length");

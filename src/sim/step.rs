@@ -7,7 +7,7 @@
 
 use super::compact;
 use super::contact::ContactParams;
-use super::grid::GridInput;
+use super::grid::{self, GridInput};
 use super::heat::HeatParams;
 use super::integrate::{self, IntegrateParams};
 use super::material::{MAX_MATERIALS, Phase};
@@ -43,7 +43,7 @@ impl ParticleWorld {
             // step (its rate clamp): one exchange per tick, over the tick, in the last substep.
             let heat_now = heat && s + 1 == substeps;
             let reorder = s == 0 && self.tick.is_multiple_of(REORDER_TICKS);
-            self.timed(Stage::Grid, |w| w.grid_pass(s, substeps, reorder));
+            self.timed(Stage::Grid, |w| w.grid_pass(s, substeps, reorder, heat_now));
             self.timed(Stage::Contact, |w| w.contact_pass(dt, heat_now, react.reactions));
             if heat_now {
                 self.timed(Stage::Heat, |w| w.heat_pass(tick_dt));
@@ -113,13 +113,18 @@ impl ParticleWorld {
         }
     }
 
-    pub(super) fn grid_pass(&mut self, substep: u32, substeps: u32, reorder: bool) {
+    /// The grid of a substep; `by_reach`: its pairs are tested by reach (heat), else by contact
+    /// radius, which allows smaller cells.
+    pub(super) fn grid_pass(&mut self, substep: u32, substeps: u32, reorder: bool, by_reach: bool) {
         let bias_max = self.config.bias_max;
-        let fluid = self
-            .present()
-            .filter(|m| m.phase != Phase::Interactor)
-            .map(|m| m.radius * (1.0 + bias_max))
-            .fold(0.0, f32::max);
+        let fluid = if by_reach {
+            self.present()
+                .filter(|m| m.phase != Phase::Interactor)
+                .map(|m| m.radius * (1.0 + bias_max))
+                .fold(0.0, f32::max)
+        } else {
+            grid::largest_contact_radius(&self.particles, &self.table, self.config.parallelism)
+        };
         let input = GridInput {
             table: &self.table,
             width: self.walls.width() as f32,
