@@ -157,13 +157,15 @@ pub fn run(
         };
     }
     let (expand, contract) = ((cfg.bias_expand * dt).min(1.0), (cfg.bias_contract * dt).min(1.0));
-    let (mats, sleep_after) = (&p.material, cfg.sleep_after);
+    let (mats, sleep_after, bias_gain) = (&p.material, cfg.sleep_after, cfg.bias_gain);
+    let (field, tiles) = (ip.field, ip.tiles);
     let data = (
         p.pos.as_mut_slice(),
         (p.vel.as_mut_slice(), (p.bias.as_mut_slice(), (p.impact.as_mut_slice(), p.flags.as_mut_slice()))),
     );
     type Chunk<'c> = (&'c mut [Vec2], (&'c mut [Vec2], (&'c mut [f32], (&'c mut [f32], &'c mut [u8]))));
-    for_chunks(ip.par, data, |s, (pos, (vel, (bias, (impact, flags)))): Chunk| {
+    // `move`: the loop reads its constants from registers, not through references to them.
+    for_chunks(ip.par, data, move |s, (pos, (vel, (bias, (impact, flags)))): Chunk| {
         // Every slice cut to the chunk's length: one bounds check on `k` covers them all.
         let len = pos.len();
         let (mats, inv) = (&mats[s..s + len], &inv[s..s + len]);
@@ -186,14 +188,14 @@ pub fn run(
             let x = pos[k];
             let free = vel[k] * m.carry + m.fall;
             let disp = clamp_len(free + c.accel * accel_factor, m.max_step);
-            let v = if clear_of_walls(ip.field, ip.tiles, x + disp, m.radius) {
+            let v = if clear_of_walls(field, tiles, x + disp, m.radius) {
                 // No wall within reach: the velocity is the displacement as computed
                 // (re-deriving it from two rounded positions would bring back the
                 // cancellation error).
                 pos[k] = x + disp;
                 disp
             } else {
-                let (xn, wall) = resolve_walls(ip.field, x + disp, m.radius);
+                let (xn, wall) = resolve_walls(field, x + disp, m.radius);
                 pos[k] = xn;
                 // After a push-out the velocity is the realised displacement (a blocked
                 // particle stops), less any bounce the correction added.
@@ -201,8 +203,10 @@ pub fn run(
                 clamp_len(v, m.max_step)
             };
             vel[k] = v;
-            impact[k] = impact[k].max((v - free).length() * inv_dt);
-            let target = (cfg.bias_gain * c.ingress).clamp(0.0, m.bias_cap);
+            // A plain comparison: no NaN rules needed (positions are finite).
+            let jolt = (v - free).length() * inv_dt;
+            impact[k] = if jolt > impact[k] { jolt } else { impact[k] };
+            let target = (bias_gain * c.ingress).clamp(0.0, m.bias_cap);
             let rate = if target > bias[k] { expand } else { contract };
             bias[k] += rate * (target - bias[k]);
         }
