@@ -192,8 +192,11 @@ fn pair<'g, const HEAT: bool, const SLEEP: bool>(
 /// drifted sideways.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ContactAcc {
-    out: ContactOut,
     accel: DVec2,
+    ingress: f32,
+    conduct: f32,
+    mask: u32,
+    wake: bool,
 }
 
 /// Only what the scene needs is summed: the touched materials with `TOUCHED`, wake-ups with
@@ -206,16 +209,16 @@ fn add<const HEAT: bool, const TOUCHED: bool, const SLEEP: bool>(
     other_mat: u8,
 ) {
     if HEAT {
-        o.out.conduct += hit.conduct;
+        o.conduct += hit.conduct;
     }
     if !HEAT || hit.touching {
         o.accel += force.as_dvec2();
-        o.out.ingress = deeper(o.out.ingress, hit.ingress);
+        o.ingress = deeper(o.ingress, hit.ingress);
         if TOUCHED {
-            o.out.mask |= 1 << (other_mat as u32 % 32);
+            o.mask |= 1 << (other_mat as u32 % 32);
         }
         if SLEEP {
-            o.out.wake |= hit.wakes;
+            o.wake |= hit.wakes;
         }
     }
 }
@@ -282,19 +285,26 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
     }
 
     #[inline(always)]
+    /// Only what the kernel sums (the others stay at their defaults).
     fn merge(&self, acc: &mut ContactAcc, mine: ContactAcc) {
         acc.accel += mine.accel;
-        acc.out.ingress = deeper(acc.out.ingress, mine.out.ingress);
-        acc.out.conduct += mine.out.conduct;
-        acc.out.mask |= mine.out.mask;
-        acc.out.wake |= mine.out.wake;
+        acc.ingress = deeper(acc.ingress, mine.ingress);
+        if HEAT {
+            acc.conduct += mine.conduct;
+        }
+        if TOUCHED {
+            acc.mask |= mine.mask;
+        }
+        if SLEEP {
+            acc.wake |= mine.wake;
+        }
     }
 
     #[inline(always)]
     fn finish(&self, k: usize, a: &ContactAcc) -> ContactOut {
         // Pinned particles feel no force (they still touch, heat and react).
         let accel = if self.grid.cold[k].pinned { Vec2::ZERO } else { a.accel.as_vec2() * self.inv_dt2 };
-        ContactOut { accel, ..a.out }
+        ContactOut { accel, ingress: a.ingress, conduct: a.conduct, mask: a.mask, wake: a.wake }
     }
 }
 
