@@ -5,7 +5,7 @@
 //! holds 100 layers); the largest ingression of a neighbour (radius-bias target, seed
 //! "Maintaining the incompressibility of liquid"); the set of materials touched (reactions);
 //! the conductance sum (the heat stage's rate clamp). Exactly coincident pairs get a direction
-//! from their stable ids, never NaN.
+//! from their sorted indices (unique, and the same at any thread count), never NaN.
 //!
 //! Each pair is computed once inside a block and both sides take their share (halfshell.rs:
 //! deterministic at any thread count); accelerations are summed in f64 (`ContactAcc`). Pairs of
@@ -100,6 +100,9 @@ type PairRow = [PairCoeff; MAX_MATERIALS];
 
 /// One particle as the pair kernel sees it.
 pub struct Me<'g> {
+    /// Sorted index: the tie-break id of exactly coincident pairs (unique and the same at any
+    /// thread count).
+    index: u32,
     hot: Hot,
     cold: Cold,
     row: &'g PairRow,
@@ -147,7 +150,7 @@ struct Law {
 fn pair<'g, const HEAT: bool, const SLEEP: bool>(
     me: &Me,
     law: Law,
-    h: &Hot,
+    (j, h): (usize, &Hot),
     geo: PairGeometry,
     other: impl FnOnce() -> &'g Cold,
 ) -> Option<PairHit> {
@@ -176,7 +179,7 @@ fn pair<'g, const HEAT: bool, const SLEEP: bool>(
             wakes: false,
         });
     }
-    let n = if d > 1e-6 { geo.n } else { tie_break(me.cold.id, c.id) };
+    let n = if d > 1e-6 { geo.n } else { tie_break(me.index, j as u32) };
     let rel = me.cold.vel - c.vel;
     let rel_n = rel.dot(n);
     let force = n * (pc.push * (touch - d) - law.damping_less_visc * rel_n) - rel * law.visc;
@@ -252,7 +255,7 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
     #[inline(always)]
     fn me(&self, k: usize) -> Me<'g> {
         let cold = self.grid.cold[k];
-        Me { hot: self.grid.hot[k], cold, row: &self.pairs[cold.mat as usize] }
+        Me { index: k as u32, hot: self.grid.hot[k], cold, row: &self.pairs[cold.mat as usize] }
     }
 
     #[inline(always)]
@@ -271,7 +274,7 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
     fn pair(&self, me: &Me<'g>, j: usize, h: &Hot, geo: PairGeometry) -> Option<PairHit> {
         // The cold half is looked up (and bounds-checked) only past the distance test.
         let cold = &self.grid.cold;
-        pair::<HEAT, SLEEP>(me, self.law, h, geo, || &cold[j])
+        pair::<HEAT, SLEEP>(me, self.law, (j, h), geo, || &cold[j])
     }
 
     #[inline(always)]

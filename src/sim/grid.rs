@@ -2,13 +2,13 @@
 //! diameter of the substep (NUMERICS "Speed reference": one diameter, not the seed's coarse 44x28
 //! grid, which costs about 5x): the largest contact diameter present, or on the heat substep the
 //! largest reach. A ring of cells that stays empty surrounds the map, so a cell's three
-//! neighbour rows need no clamping. At the first substep of every fourth tick the particle arrays themselves are
-//! reordered by cell (and the handles repointed); other substeps sort an index permutation only
-//! (step.rs, `REORDER_TICKS`), and the
-//! contact stages read a compact, cell-ordered copy of what they need (`Hot` for the distance
-//! test of every candidate, `Cold` for touching pairs), so the three neighbour rows of a
-//! particle are contiguous ranges. All of it is deterministic: a stable sort of integer keys
-//! (keys and body copies in parallel chunks, the counting itself serial in slot order).
+//! neighbour rows need no clamping. At the first substep of every fourth tick the particle
+//! arrays themselves are reordered by cell (and the handles repointed); other substeps sort an
+//! index permutation only (step.rs, `REORDER_TICKS`), and the contact stages read a compact,
+//! cell-ordered copy of what they need (`Hot` for the distance test of every candidate, `Cold`
+//! for touching pairs), so the three neighbour rows of a particle are contiguous ranges. All of
+//! it is deterministic: a stable sort of integer keys (keys and body copies in parallel chunks,
+//! the counting itself serial in slot order).
 
 use super::config::Parallelism;
 use super::material::{MAX_MATERIALS, MaterialTable, Phase};
@@ -32,15 +32,13 @@ pub struct Hot {
 }
 
 /// What the contact and interactor passes read of a touching neighbour only (kept apart from
-/// `Hot` so the distance test streams 16 bytes per candidate, not 40).
+/// `Hot` so the distance test streams 16 bytes per candidate, not 32).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Cold {
     /// Displacement over the last substep.
     pub vel: Vec2,
     /// Geometric radius (material radius; an interactor's own radius).
     pub core: f32,
-    /// Handle index: a stable id for tie-breaks.
-    pub id: u32,
     pub mat: u8,
     pub pinned: bool,
     /// Asleep (sleep.rs): stays put this substep.
@@ -54,7 +52,7 @@ pub struct GridInput<'a> {
     pub height: f32,
     /// Half the cell size: the largest cut radius of this substep's pair tests (the largest
     /// `reach` on a heat substep, else the largest contact radius, `largest_contact_radius`).
-    pub max_reach: f32,
+    pub cut_radius: f32,
     pub bias_max: f32,
     /// Where interactors are within their per-tick move (0..1].
     pub interactor_t: f32,
@@ -226,7 +224,7 @@ impl Grid {
     /// Sorts `p` by cell; with `reorder`, moves the particle arrays into cell order.
     pub fn build(&mut self, p: &mut Particles, input: &GridInput) {
         let n = p.len();
-        self.cell = (2.0 * input.max_reach).max(1.0);
+        self.cell = (2.0 * input.cut_radius).max(1.0);
         // A ring of cells that no particle is put in surrounds the map, so every particle's
         // cell has all eight neighbours (`cell_rows`).
         self.gw = ((input.width / self.cell).ceil() as usize).max(1) + 2;
@@ -342,7 +340,7 @@ impl Grid {
         }
         // Sliced to one length, so one bounds check on a slot covers every array.
         let (pos, vel, bias, flags) = (&p.pos[..n], &p.vel[..n], &p.bias[..n], &p.flags[..n]);
-        let (material, handle, temperature) = (&p.material[..n], &p.handle[..n], &p.temperature[..n]);
+        let (material, temperature) = (&p.material[..n], &p.temperature[..n]);
         let perm = &self.perm[..n];
         let t = input.interactor_t;
         let inv_substeps = 1.0 / input.substeps as f32;
@@ -369,7 +367,7 @@ impl Grid {
                 let reach = if m.interactor { core } else { m.reach };
                 *hot = Hot { x: pos.x, y: pos.y, radius: m.radius + bias, reach };
                 let asleep = sleep::asleep(flags[i], input.sleep_after);
-                *cold = Cold { vel, core, id: handle[i], mat, pinned: m.rigid, asleep };
+                *cold = Cold { vel, core, mat, pinned: m.rigid, asleep };
                 *temp = temperature[i];
             }
         });

@@ -129,7 +129,7 @@ impl ParticleWorld {
             table: &self.table,
             width: self.walls.width() as f32,
             height: self.walls.height() as f32,
-            max_reach: fluid.max(self.interactors.max_radius(&self.particles, &self.table)),
+            cut_radius: fluid.max(self.interactors.max_radius(&self.particles, &self.table)),
             bias_max,
             interactor_t: (substep + 1) as f32 / substeps as f32,
             substeps,
