@@ -181,6 +181,11 @@ fn visit_block_in<K: PairKernel>(kernel: &K, g: &Grid, s: usize, block: usize, s
     while k < e {
         let cell = g.cell_at(k);
         let end = cell.end.min(e);
+        let [up, own, down] = cell.rows;
+        // Most cells lie inside the block pair with all three rows: then the pairs before the
+        // block and past the next one are empty, and only the own row right of `k` and the
+        // row below are visited, both with the other side's share.
+        let inside = up.0 >= before && own.0 >= before && own.1 <= past && down.1 <= past;
         for k in k..end {
             let me = kernel.me(k);
             if cell.dormant && kernel.rests(&me) {
@@ -189,13 +194,18 @@ fn visit_block_in<K: PairKernel>(kernel: &K, g: &Grid, s: usize, block: usize, s
             }
             let [up, left, right, down] = cell.ranges(k);
             let mut mine = K::Acc::default();
-            // Lower indices of this block were paired with `k` when they were `me`.
-            visit::<K, false>(kernel, g, &me, (up.0, up.1.min(before)), &mut mine, sums, s);
-            visit::<K, false>(kernel, g, &me, (left.0, left.1.min(before)), &mut mine, sums, s);
-            visit::<K, true>(kernel, g, &me, (right.0, right.1.min(past)), &mut mine, sums, s);
-            visit::<K, false>(kernel, g, &me, (right.0.max(past), right.1), &mut mine, sums, s);
-            visit::<K, true>(kernel, g, &me, (down.0, down.1.min(past)), &mut mine, sums, s);
-            visit::<K, false>(kernel, g, &me, (down.0.max(past), down.1), &mut mine, sums, s);
+            if inside {
+                visit::<K, true>(kernel, g, &me, right, &mut mine, sums, s);
+                visit::<K, true>(kernel, g, &me, down, &mut mine, sums, s);
+            } else {
+                // Lower indices of this block were paired with `k` when they were `me`.
+                visit::<K, false>(kernel, g, &me, (up.0, up.1.min(before)), &mut mine, sums, s);
+                visit::<K, false>(kernel, g, &me, (left.0, left.1.min(before)), &mut mine, sums, s);
+                visit::<K, true>(kernel, g, &me, (right.0, right.1.min(past)), &mut mine, sums, s);
+                visit::<K, false>(kernel, g, &me, (right.0.max(past), right.1), &mut mine, sums, s);
+                visit::<K, true>(kernel, g, &me, (down.0, down.1.min(past)), &mut mine, sums, s);
+                visit::<K, false>(kernel, g, &me, (down.0.max(past), down.1), &mut mine, sums, s);
+            }
             kernel.merge(&mut sums[k - s], mine);
         }
         k = end;
