@@ -277,8 +277,12 @@ impl Grid {
         for &k in &self.keys {
             start[k as usize + 2] += 1;
         }
-        for c in 0..cells {
-            start[c + 2] += start[c + 1];
+        // The running sum stays in a register (adding each entry to the one before it waited
+        // on that store, cell after cell).
+        let mut sum = 0;
+        for x in &mut start[2..] {
+            sum += *x;
+            *x = sum;
         }
         self.perm.resize(n, 0);
         self.inv.resize(n, 0);
