@@ -160,18 +160,18 @@ const NEVER_NEAR: Hot = Hot { x: f32::NAN, y: f32::NAN, radius: f32::NAN, reach:
 /// cannot touch. A maximum is exact in any order: the chunks meet in one atomic (positive
 /// floats order as their bits do), so the result does not depend on the thread count.
 pub fn largest_contact_radius(p: &Particles, table: &MaterialTable, par: Parallelism) -> f32 {
-    let (mut radius, mut sized) = ([0.0f32; MAX_MATERIALS], [0.0f32; MAX_MATERIALS]);
+    // Interactors' radius is minus infinity here: with any bias they never count.
+    let mut radius = [f32::NEG_INFINITY; MAX_MATERIALS];
     for (id, m) in table.iter() {
         if m.phase != Phase::Interactor {
-            (radius[id.index()], sized[id.index()]) = (m.radius, 1.0);
+            radius[id.index()] = m.radius;
         }
     }
     let best = AtomicU32::new(0);
     for_chunks(par, (p.material.as_slice(), p.bias.as_slice()), |_, (mats, bias): (&[_], &[f32])| {
         let mut top = 0.0f32;
         for (m, &b) in mats.iter().zip(&bias[..mats.len()]) {
-            let i = m.index() % MAX_MATERIALS;
-            let r = radius[i] + b * sized[i];
+            let r = radius[m.index() % MAX_MATERIALS] + b;
             // A plain comparison: no NaN rules needed (a NaN bias is never the largest).
             top = if r > top { r } else { top };
         }
@@ -386,10 +386,13 @@ mod tests {
     #[test]
     fn largest_contact_radius_is_the_largest_over_the_particles_at_any_chunking() {
         let mut s = scenes::mixing(3000);
+        // An interactor far larger than any particle (its size is its bias): not counted.
+        s.world.spawn_interactor(glam::vec2(40.0, 40.0), 12.0).expect("room for the interactor");
         for _ in 0..30 {
             s.world.step();
         }
         let (p, table) = (&s.world.particles, s.world.table());
+        assert!(p.bias.iter().any(|&b| b >= 10.0), "the interactor's size is in the bias store");
         let want = p
             .material
             .iter()
