@@ -287,8 +287,8 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
         add::<HEAT, TOUCHED, SLEEP>(acc, hit, hit.force * -hit.share_other, me.cold.mat);
     }
 
-    #[inline(always)]
     /// Only what the kernel sums (the others stay at their defaults).
+    #[inline(always)]
     fn merge(&self, acc: &mut ContactAcc, mine: ContactAcc) {
         acc.accel += mine.accel;
         acc.ingress = deeper(acc.ingress, mine.ingress);

@@ -235,7 +235,7 @@ impl Grid {
         for_chunks(input.par, self.keys.as_mut_slice(), |s, out: &mut [u32]| {
             for (o, q) in out.iter_mut().zip(&pos[s..]) {
                 // Clamped onto the grid as floats, then truncated (the same cells as truncating
-                // first, in a form the loop vectorises); NaN passes the clamp and casts to 0.
+                // first, in fewer instructions); NaN passes the clamp and casts to 0.
                 let cx = (q.x * inv_cell).clamp(0.0, xmax) as u32 + 1;
                 let cy = (q.y * inv_cell).clamp(0.0, ymax) as u32 + 1;
                 *o = cy * gw as u32 + cx;
