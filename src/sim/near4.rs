@@ -9,8 +9,8 @@
 //! count, and the contact stage 5–15 % faster.
 //!
 //! The distance and the unit direction of a near pair were a square root and two divisions per
-//! pair, each waiting on the one before; one vector square root and two vector divisions give
-//! them for the whole group (`Near4::geometry`). Measured against the scalar forms: 6 % fewer
+//! pair, each waiting on the one before; four square roots (glam's `Vec4::sqrt` takes them lane
+//! by lane on SSE2) and two vector divisions give them for the whole group (`Near4::geometry`). Measured against the scalar forms: 6 % fewer
 //! mispredicted branches, 1.4 % more instructions, no difference in time (interleaved runs of
 //! `bench sim --quick`); it is kept because it needs no `unsafe` and keeps the pair laws short.
 //!
