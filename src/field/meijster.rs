@@ -151,24 +151,54 @@ fn transform(
         .for_each(|(block, ((dist, near), sc))| {
             // Small clamps: a bounded brute-force row stage beats the envelope on the cave map
             // (its many short runs per row cost the envelope a hull each); both are exact and
-            // canonical.
-            let bounded = clamp <= bounded_rows::MAX_CLAMP;
-            if bounded {
-                sc.bounded.reserve(ww);
-            } else {
+            // canonical. Larger clamps combine the two (`beyond_reach_row`).
+            let bounded = clamp <= bounded_rows::MAX_REACH;
+            sc.bounded.reserve(ww);
+            if !bounded {
                 sc.reserve(ww);
             }
+            let mut envelope_only = false;
             for (r, (dist, near)) in dist.chunks_exact_mut(ww).zip(near.chunks_exact_mut(ww)).enumerate() {
                 let ly = block * BLOCK_ROWS + r;
                 let input = RowInput { walls, win, clamp, cols, ly };
                 if bounded {
                     bounded_rows::row(input, dist, near, &mut sc.bounded);
                 } else {
-                    row_pass(input, dist, near, sc);
+                    envelope_only = beyond_reach_row(input, dist, near, sc, envelope_only);
                 }
             }
         });
 }
+
+/// Row stage for a clamp beyond the bounded stage's reach: that stage settles every pixel
+/// within its reach of the other kind, and the envelope then takes only the runs that hold a
+/// pixel it left. Where most of a row lies beyond the reach (open areas, which the block's
+/// previous row shows: `envelope_only`), the envelope alone is cheaper and takes the whole row.
+/// Both give the same bits, so the choice changes the time only. Returns the choice for the
+/// next row.
+fn beyond_reach_row(
+    input: RowInput,
+    dist: &mut [f32],
+    near: &mut [u32],
+    sc: &mut RowScratch,
+    envelope_only: bool,
+) -> bool {
+    let ww = input.win.width() as usize;
+    let beyond = if envelope_only {
+        row_pass(input, dist, near, sc, false)
+    } else {
+        let beyond = bounded_rows::row(input, dist, near, &mut sc.bounded);
+        if beyond > 0 {
+            row_pass(input, dist, near, sc, true);
+        }
+        beyond
+    };
+    beyond * ENVELOPE_ONLY_SHARE > ww
+}
+
+/// A row with more than 1 / ENVELOPE_ONLY_SHARE of its pixels beyond the bounded stage's reach
+/// makes the next row run the envelope alone.
+const ENVELOPE_ONLY_SHARE: usize = 4;
 
 /// Column pass for one strip: per pixel, the nearest row of the other kind in its column
 /// (ties to the upper row), limited to the window and to the clamp. Branch-free lanes of i16
@@ -240,8 +270,16 @@ pub(super) struct RowInput<'a> {
 }
 
 /// Row pass for window row `ly`: runs of one kind, each with the envelope of its columns'
-/// parabolas plus the two bounding opposite pixels.
-fn row_pass(input: RowInput, dist: &mut [f32], near: &mut [u32], sc: &mut RowScratch) {
+/// parabolas plus the two bounding opposite pixels. With `unsettled_only`, only the runs that
+/// hold a pixel without a nearest point (one the bounded stage left) are computed. Returns how
+/// many of the computed pixels lie beyond the bounded stage's reach.
+fn row_pass(
+    input: RowInput,
+    dist: &mut [f32],
+    near: &mut [u32],
+    sc: &mut RowScratch,
+    unsettled_only: bool,
+) -> usize {
     let RowInput { walls, win, clamp, cols, ly } = input;
     let (ww, wh) = (win.width() as usize, win.height() as usize);
     let y = win.y0 as i32 + ly as i32;
@@ -260,27 +298,39 @@ fn row_pass(input: RowInput, dist: &mut [f32], near: &mut [u32], sc: &mut RowScr
     let left_edge = win.x0 == 0;
     let right_edge = win.x1 == walls.width();
     let mut hull = Hull { pts: &mut sc.pts, hg: &mut sc.hg, hn: &mut sc.hn };
+    let reach2 = (bounded_rows::MAX_REACH * bounded_rows::MAX_REACH) as i32;
+    let mut beyond = 0;
     let mut a = 0usize;
     while a < ww {
         let wall = row[a];
         let b = a + row[a..].iter().position(|&v| v != wall).unwrap_or(ww - a) - 1;
-        // The bounding opposite pixels; past a map edge only the virtual frame of walls exists.
-        let left = a > 0 || (left_edge && !wall);
-        let right = b + 1 < ww || (right_edge && !wall);
-        let q = hull.build(g2, a, b, left, right);
-        let run = Run { a, b, y, x0: win.x0 as i32 };
-        hull.emit(q, &run, g2, ny, &mut e2[a..=b], &mut near[a..=b]);
+        if !unsettled_only || near[a..=b].contains(&NO_NEAR) {
+            // The bounding opposite pixels; past a map edge only the virtual frame of walls exists.
+            let left = a > 0 || (left_edge && !wall);
+            let right = b + 1 < ww || (right_edge && !wall);
+            let q = hull.build(g2, a, b, left, right);
+            let run = Run { a, b, y, x0: win.x0 as i32 };
+            let (e2, near) = (&mut e2[a..=b], &mut near[a..=b]);
+            hull.emit(q, &run, g2, ny, e2, near);
+            finish(e2, clamp, &mut dist[a..=b], near, wall);
+            beyond += e2.iter().filter(|&&e2| e2 > reach2).count();
+        }
         a = b + 1;
     }
-    // Distances from squared distances, branch-free so it vectorises (sqrtps).
+    beyond
+}
+
+/// Distances of a run of one kind from its squared distances, and no nearest point beyond the
+/// clamp `clamp`; branch-free so it vectorises (sqrtps).
+fn finish(e2: &[i32], clamp: u32, dist: &mut [f32], near: &mut [u32], wall: bool) {
     let clamp2 = (clamp as i64 * clamp as i64).min(i32::MAX as i64) as i32;
     let far = clamp as f32;
     // (Two loops: LLVM does not vectorise them fused.)
-    for ((d, &e2), &wall) in dist.iter_mut().zip(e2.iter()).zip(row) {
+    for (d, &e2) in dist.iter_mut().zip(e2) {
         let e = (e2.min(clamp2) as f32).sqrt();
         *d = signed_value(wall, if e2 <= clamp2 { e } else { far });
     }
-    for (n, &e2) in near.iter_mut().zip(e2.iter()) {
+    for (n, &e2) in near.iter_mut().zip(e2) {
         *n = if e2 <= clamp2 { *n } else { NO_NEAR };
     }
 }
@@ -467,15 +517,44 @@ mod tests {
                 &format!("clamp {clamp}"),
             );
         }
-        // The default clamp, the largest that `bounded_rows.rs` handles, and the smallest the
-        // envelope handles; thin walls, caves and widths that are not a multiple of a strip.
-        for clamp in [16, 17] {
+        // The default clamp, the largest that `bounded_rows.rs` handles alone, and the smallest
+        // that adds the envelope; thin walls, caves and widths that are not a multiple of a strip.
+        for clamp in [16, 30, 31] {
             assert_matches_brute_force(&testmaps::random_thin(67, 45, 4), clamp, "thin");
             assert_matches_brute_force(&testmaps::cave(96, 80, 5), clamp, "cave");
             assert_matches_brute_force(&testmaps::synthetic(70, 50), clamp, "synthetic");
             assert_matches_brute_force(&testmaps::random_thin(1, 9, 6), clamp, "one column");
             assert_matches_brute_force(&testmaps::random_thin(40, 1, 7), clamp, "one row");
         }
+    }
+
+    /// Pixels beyond the bounded stage's reach: rows with a few of them (the envelope takes
+    /// only their runs) and rows with many (the next row runs the envelope alone).
+    #[test]
+    fn unclamped_edt_equals_brute_force_beyond_the_bounded_reach() {
+        let mut sparse = WallMap::new(150, 120).unwrap_or_else(|e| panic!("{e}"));
+        for (x, y) in [(40, 30), (41, 30), (100, 70), (20, 100)] {
+            sparse.set(x, y, true);
+        }
+        sparse.fill_rect(Rect::new(60, 90, 130, 92), true);
+        // Thin diagonal walls (seeds off every axis) and a wall block with a hole.
+        let mut lines = WallMap::new(170, 140).unwrap_or_else(|e| panic!("{e}"));
+        testmaps::line(&mut lines, (0, 20), (169, 110), true);
+        testmaps::line(&mut lines, (120, 0), (60, 139), true);
+        lines.fill_rect(Rect::new(10, 80, 50, 130), true);
+        lines.fill_rect(Rect::new(25, 100, 30, 104), false);
+        let (mut many, mut few) = (0, 0);
+        for (walls, what) in [(sparse, "sparse"), (lines, "lines")] {
+            let reach2 = bounded_rows::MAX_REACH * bounded_rows::MAX_REACH;
+            let brute = brute_force(&walls);
+            let w = walls.width() as usize;
+            let beyond: Vec<usize> =
+                brute.chunks(w).map(|row| row.iter().filter(|&&(e2, _)| e2 > reach2).count()).collect();
+            many += beyond.iter().filter(|&&n| n * ENVELOPE_ONLY_SHARE > w).count();
+            few += beyond.iter().filter(|&&n| n > 0 && n * ENVELOPE_ONLY_SHARE <= w).count();
+            assert_matches_brute_force(&walls, UNCLAMPED, what);
+        }
+        assert!(many >= 8 && few >= 8, "{many} rows with many, {few} with few beyond the reach");
     }
 
     #[test]
