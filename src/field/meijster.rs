@@ -286,14 +286,9 @@ fn row_pass(
     let row = &walls.bits()[y as usize * walls.width() as usize + win.x0 as usize..][..ww];
     let (g2, ny, e2) = (&mut sc.g2[..ww], &mut sc.ny[..ww], &mut sc.e2[..ww]);
     let (dist, near) = (&mut dist[..ww], &mut near[..ww]);
-    // Gather this row from the strip-major column pass.
-    for (strip, (g2, ny)) in g2.chunks_mut(STRIP).zip(ny.chunks_mut(STRIP)).enumerate() {
-        let src = &cols[strip * wh * STRIP + ly * STRIP..][..g2.len()];
-        for ((g2, ny), &r) in g2.iter_mut().zip(ny.iter_mut()).zip(src) {
-            let row_of = r as i32 - 1;
-            *g2 = if r == NONE16 { -1 } else { (row_of - y) * (row_of - y) };
-            *ny = row_of;
-        }
+    let gather = |g2: &mut [i32], ny: &mut [i32], a, b| gather_columns(cols, wh, ly, y, a, b, g2, ny);
+    if !unsettled_only {
+        gather(g2, ny, 0, ww - 1);
     }
     let left_edge = win.x0 == 0;
     let right_edge = win.x1 == walls.width();
@@ -304,20 +299,83 @@ fn row_pass(
     while a < ww {
         let wall = row[a];
         let b = a + row[a..].iter().position(|&v| v != wall).unwrap_or(ww - a) - 1;
-        if !unsettled_only || near[a..=b].contains(&NO_NEAR) {
-            // The bounding opposite pixels; past a map edge only the virtual frame of walls exists.
-            let left = a > 0 || (left_edge && !wall);
-            let right = b + 1 < ww || (right_edge && !wall);
-            let q = hull.build(g2, a, b, left, right);
-            let run = Run { a, b, y, x0: win.x0 as i32 };
-            let (e2, near) = (&mut e2[a..=b], &mut near[a..=b]);
-            hull.emit(q, &run, g2, ny, e2, near);
-            finish(e2, clamp, &mut dist[a..=b], near, wall);
-            beyond += e2.iter().filter(|&&e2| e2 > reach2).count();
-        }
+        // The bounding opposite pixels; past a map edge only the virtual frame of walls exists.
+        let left = a > 0 || (left_edge && !wall);
+        let right = b + 1 < ww || (right_edge && !wall);
+        let whole = Run { a, b, left, right, from: a, to: b, y, x0: win.x0 as i32 };
+        let run = if unsettled_only {
+            let Some(from) = near[a..=b].iter().position(|&n| n == NO_NEAR) else {
+                a = b + 1;
+                continue;
+            };
+            gather(g2, ny, a, b);
+            unsettled_part(whole, a + from, near, ny)
+        } else {
+            whole
+        };
+        let q = hull.build(g2, run.a, run.b, run.left, run.right);
+        let (e2, near) = (&mut e2[run.from..=run.to], &mut near[run.from..=run.to]);
+        hull.emit(q, &run, g2, ny, e2, near);
+        finish(e2, clamp, &mut dist[run.from..=run.to], near, wall);
+        beyond += e2.iter().filter(|&&e2| e2 > reach2).count();
         a = b + 1;
     }
     beyond
+}
+
+/// Gathers columns a..=b of window row `ly` (map row `y`) from the strip-major column pass:
+/// squared vertical distance to the column's nearest opposite pixel (-1 for none) and its row.
+#[allow(clippy::too_many_arguments)]
+fn gather_columns(
+    cols: &[u16],
+    wh: usize,
+    ly: usize,
+    y: i32,
+    a: usize,
+    b: usize,
+    g2: &mut [i32],
+    ny: &mut [i32],
+) {
+    let mut x = a;
+    while x <= b {
+        let end = (x / STRIP * STRIP + STRIP - 1).min(b);
+        let src = &cols[x / STRIP * wh * STRIP + ly * STRIP + x % STRIP..][..=end - x];
+        for ((g2, ny), &r) in g2[x..=end].iter_mut().zip(&mut ny[x..=end]).zip(src) {
+            let row_of = r as i32 - 1;
+            *g2 = if r == NONE16 { -1 } else { (row_of - y) * (row_of - y) };
+            *ny = row_of;
+        }
+        x = end + 1;
+    }
+}
+
+/// The part of `run` the envelope must compute after the bounded stage: the pixels from the
+/// first to the last it left without a nearest point (the first is `from`). A pixel x has an
+/// opposite pixel within u(x), the nearest of its own column's and the run's bounding pixels,
+/// so its nearest lies in the columns within u(x) of it: the hull needs only those (and the
+/// bounding pixels only where they are among them). Pixels in between that the bounded stage
+/// settled lie within its reach, closer than any of these u(x), and come out the same.
+fn unsettled_part(run: Run, from: usize, near: &[u32], ny: &[i32]) -> Run {
+    let to = run.a + near[run.a..=run.b].iter().rposition(|&n| n == NO_NEAR).unwrap_or(from - run.a);
+    let mut reach = 0usize;
+    for x in from..=to {
+        if near[x] != NO_NEAR {
+            continue;
+        }
+        let mut u = usize::MAX;
+        if ny[x] != NONE16 as i32 - 1 {
+            u = u.min(ny[x].abs_diff(run.y) as usize);
+        }
+        if run.left {
+            u = u.min(x - run.a + 1);
+        }
+        if run.right {
+            u = u.min(run.b + 1 - x);
+        }
+        reach = reach.max(u);
+    }
+    let (a, b) = (from.saturating_sub(reach).max(run.a), to.saturating_add(reach).min(run.b));
+    Run { a, b, left: run.left && a == run.a, right: run.right && b == run.b, from, to, ..run }
 }
 
 /// Distances of a run of one kind from its squared distances, and no nearest point beyond the
@@ -339,10 +397,17 @@ fn finish(e2: &[i32], clamp: u32, dist: &mut [f32], near: &mut [u32], wall: bool
 const SENTINEL_S: i64 = -(1 << 14);
 const SENTINEL_KEY: i64 = 1 << 44;
 
-/// A run [a, b] of one kind in window row `y` of a window starting at column `x0`.
+/// Columns [a, b] of a run of one kind in window row `y` of a window starting at column `x0`,
+/// with its bounding opposite pixels a - 1 (`left`) and b + 1 (`right`) where they exist and
+/// count, and the pixels [from, to] to compute (all of [a, b], or a part: `unsettled_part`).
+#[derive(Clone, Copy)]
 struct Run {
     a: usize,
     b: usize,
+    left: bool,
+    right: bool,
+    from: usize,
+    to: usize,
     y: i32,
     x0: i32,
 }
@@ -402,8 +467,8 @@ impl Hull<'_> {
         q - 1
     }
 
-    /// Writes squared distance and packed nearest point for the run's pixels from the hull of
-    /// size `q`. On an exact tie the smaller column wins: the scan moves on only when strictly
+    /// Writes squared distance and packed nearest point for the run's pixels `from..=to` from
+    /// the hull of size `q`. On an exact tie the smaller column wins: the scan moves on only when strictly
     /// beaten.
     #[inline(always)]
     fn emit(&mut self, q: usize, run: &Run, g2: &[i32], ny: &[i32], e2: &mut [i32], near: &mut [u32]) {
@@ -412,27 +477,28 @@ impl Hull<'_> {
             return;
         }
         // First integer x each parabola owns: floor(dkey / (2 ds)) + 1 after the previous one,
-        // clamped to a. The f64 quotient's floor is exact: |dkey| < 2^27 and ds < 2^14, so a
+        // clamped to `from`. The f64 quotient's floor is exact: |dkey| < 2^27 and ds < 2^14, so a
         // non-integer quotient is at least 1/(2 ds) from an integer, far beyond f64 rounding.
         // Parabolas that own no integer x of the run are dropped, so the scan below moves on by
-        // at most one parabola per x; the slot after the last kept one holds the end, b + 1.
+        // at most one parabola per x; the slot after the last kept one holds the end, to + 1.
         let (a, b) = (run.a as i64, run.b as i64);
+        let (lo, hi) = (run.from as i64, run.to as i64);
         let (pts, hg, hn) = (&mut *self.pts, &mut *self.hg, &mut *self.hn);
         let [mut prev_s, mut prev_k] = pts[1];
         let mut kept = 0usize;
         for k in 1..=q {
             let [s, key] = pts[k];
             let t = if k == 1 {
-                a
+                lo
             } else {
                 let z = (key - prev_k) as f64 / (2 * (s - prev_s)) as f64;
                 // floor without SSE4.1 (f64::floor would be a libm call): truncate, then step
                 // down where truncation went up (negative non-integers).
                 let tz = z as i64;
-                (tz - ((tz as f64) > z) as i64 + 1).max(a)
+                (tz - ((tz as f64) > z) as i64 + 1).max(lo)
             };
             (prev_s, prev_k) = (s, key);
-            if t > b {
+            if t > hi {
                 break;
             }
             // The one kept before starts at the same x, so it owns nothing: replace it.
@@ -445,11 +511,11 @@ impl Hull<'_> {
             hn[kept] = pack(run.x0 + s as i32, row_of);
             kept += 1;
         }
-        pts[kept][1] = b + 1;
+        pts[kept][1] = hi + 1;
         // Fill each kept parabola's pixels: plain loops over slices (no per-pixel search).
         for k in 0..kept {
             let ([s, t], end) = (pts[k], pts[k + 1][1]);
-            let (from, to) = ((t - a) as usize, (end - a) as usize);
+            let (from, to) = ((t - lo) as usize, (end - lo) as usize);
             let (g, n) = (hg[k], hn[k]);
             for (x, e) in (t..).zip(&mut e2[from..to]) {
                 let dx = (x - s) as i32;
