@@ -14,9 +14,10 @@
 //! point (the column pass already prefers the upper row). Columns are visited by growing |dx|,
 //! and a block of pixels stops as soon as every pixel's best is below the next dx^2
 //! (Saito–Toriwaki's pruning, by block so it stays SIMD): near walls that is after a few
-//! columns. No per-run hull and no divisions. Measured at 1024^2 (BENCH.txt): on the cave map,
-//! whose rows split into many short runs, about 7 % fewer instructions and about 40 % less time
-//! than the envelope (fewer mispredicted branches).
+//! columns. No per-run hull and no divisions. On the 1024^2 cave map, whose rows split into
+//! many short runs, the unclamped transform with this stage first took 91.8 M instructions and
+//! 0.13 M mispredicted branches, against 145.8 M and 1.18 M with the envelope alone (cachegrind,
+//! one transform), and about half the time (README, "Distance fields").
 //!
 //! The reach is the field's clamp where that is at most 30 (the default, 16). A larger clamp
 //! (the unclamped field) runs this stage at R = 30 first: it settles every pixel within 30 of

@@ -21,6 +21,13 @@
 //! depends only on the map within its (clamped) distance: that is what makes the windowed
 //! update in `signed.rs` bit-identical to a full transform.
 //!
+//! Two row stages, one answer: `bounded_rows.rs` (a SIMD brute force over the columns within a
+//! reach of 30 px) settles every pixel that close to the other kind (99 % of the 1024^2 cave
+//! test map's pixels) without the envelope's unpredictable branches; the envelope here
+//! takes the clamps beyond that reach, and then only the runs (or the parts of runs) that hold
+//! a pixel the bounded stage left, or whole rows where the row before had many such pixels.
+//! Both give the canonical nearest point, so which stage computes a pixel changes no bit.
+//!
 //! Parallel and deterministic: the column pass runs over strips of `STRIP` columns (stored
 //! strip-major so each rayon task owns one contiguous chunk), the row pass over blocks of rows;
 //! every output is computed by exactly one task from shared read-only input.
