@@ -73,7 +73,8 @@ pub(super) struct BoundedScratch {
     kind: Vec<i16>,
     /// The packed seed a column offers a free pixel ([0]) and a wall pixel ([1]): to a pixel of
     /// its own kind its nearest opposite pixel, to one of the other kind its own pixel in this
-    /// row. (Padding offers nothing, so its entries are never read.)
+    /// row. (Padding offers nothing: a pixel whose best column is padding ends without a
+    /// nearest point, whatever its entry holds.)
     seeds: Vec<[u32; 2]>,
 }
 

@@ -475,8 +475,8 @@ impl Hull<'_> {
     }
 
     /// Writes squared distance and packed nearest point for the run's pixels `from..=to` from
-    /// the hull of size `q`. On an exact tie the smaller column wins: the scan moves on only when strictly
-    /// beaten.
+    /// the hull of size `q`. On an exact tie the smaller column wins: the scan moves on only
+    /// when strictly beaten.
     #[inline(always)]
     fn emit(&mut self, q: usize, run: &Run, g2: &[i32], ny: &[i32], e2: &mut [i32], near: &mut [u32]) {
         if q == 0 {
