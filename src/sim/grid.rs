@@ -8,11 +8,13 @@
 //! cell-ordered copy of what they need (`Hot` for the distance test of every candidate, `Cold`
 //! for touching pairs), so the three neighbour rows of a particle are contiguous ranges. All of
 //! it is deterministic: a stable sort of integer keys (keys and body copies in parallel chunks,
-//! the counting itself serial in slot order).
+//! the counting itself serial in slot order). On more than one thread the serial counting runs
+//! beside the body copy, which is then made in slot order and gathered into cell order: the
+//! same grid, with the sort off the critical path.
 
 use super::config::Parallelism;
-use super::material::{MAX_MATERIALS, MaterialTable, Phase};
-use super::par::for_chunks;
+use super::material::{MAX_MATERIALS, MaterialId, MaterialTable, Phase};
+use super::par::{for_chunks, join};
 use super::sleep;
 use super::store::Particles;
 use glam::Vec2;
@@ -86,7 +88,18 @@ pub struct Grid {
     /// Per cell, whether it holds an awake particle; empty while nothing sleeps.
     awake: Vec<bool>,
     keys: Vec<u32>,
+    /// The bodies in slot order, copied while the counting sort runs (`build`).
+    by_slot: Vec<Body>,
     scratch: Reorder,
+}
+
+/// What the grid keeps of one particle, in slot order until the sort's permutation gathers it.
+#[derive(Clone, Copy, Default)]
+struct Body {
+    hot: Hot,
+    cold: Cold,
+    temp: f32,
+    key: u32,
 }
 
 /// The cell of a run of consecutive sorted indices: where its particles end, its three
@@ -119,7 +132,7 @@ struct Reorder {
     f: Vec<f32>,
     u8s: Vec<u8>,
     u32s: Vec<u32>,
-    mats: Vec<super::material::MaterialId>,
+    mats: Vec<MaterialId>,
 }
 
 /// Per-material constants of the body copy, looked up by material id (a fixed array: no
@@ -241,11 +254,32 @@ impl Grid {
                 *o = cy * gw as u32 + cx;
             }
         });
-        self.counting_sort(n);
+        let cells = self.gw * self.gh;
+        let (keys, by_slot) = (&self.keys, &mut self.by_slot);
+        let (start, perm, inv) = (&mut self.start, &mut self.perm, &mut self.inv);
+        let bodies = Bodies::new(p, input, keys);
+        if matches!(input.par, Parallelism::Rayon { .. }) && rayon::current_num_threads() > 1 {
+            // The serial counting sort runs beside a copy of the bodies in slot order (on one
+            // thread while the others copy; it then helps with the copy), which is gathered
+            // into cell order after.
+            join(
+                input.par,
+                || counting_sort(keys, cells, start, perm, inv),
+                || bodies.copy(input.par, by_slot),
+            );
+            let by_slot = &*by_slot;
+            let out = (&mut self.hot, &mut self.cold, &mut self.skey, &mut self.temp);
+            fill_sorted(input.par, perm, out, |i| by_slot[i]);
+        } else {
+            // On one thread the copy would only add a pass: the bodies go straight into cell
+            // order. The same values either way.
+            counting_sort(keys, cells, start, perm, inv);
+            let out = (&mut self.hot, &mut self.cold, &mut self.skey, &mut self.temp);
+            fill_sorted(input.par, perm, out, |i| bodies.at(i));
+        }
         if input.reorder {
             self.reorder(p, input.par);
         }
-        self.fill_bodies(p, input);
         self.mark_awake_cells(input);
     }
 
@@ -263,36 +297,6 @@ impl Grid {
                 *a = cold[start[c] as usize..start[c + 1] as usize].iter().any(|b| !b.asleep);
             }
         });
-    }
-
-    /// The serial part of the build. Counts land one entry up, so that after the prefix sum
-    /// `start[c + 1]` is where cell c begins and serves as its cursor: when the scatter is done
-    /// it has moved on to where cell c + 1 begins, and `start` is the table of cell starts
-    /// without a separate cursor array. (The sorted cells are gathered with the bodies.)
-    fn counting_sort(&mut self, n: usize) {
-        let cells = self.gw * self.gh;
-        let start = &mut self.start;
-        start.clear();
-        start.resize(cells + 2, 0);
-        for &k in &self.keys {
-            start[k as usize + 2] += 1;
-        }
-        // The running sum stays in a register (adding each entry to the one before it waited
-        // on that store, cell after cell).
-        let mut sum = 0;
-        for x in &mut start[2..] {
-            sum += *x;
-            *x = sum;
-        }
-        self.perm.resize(n, 0);
-        self.inv.resize(n, 0);
-        for (i, (&c, inv)) in self.keys.iter().zip(self.inv.iter_mut()).enumerate() {
-            let k = start[c as usize + 1];
-            start[c as usize + 1] += 1;
-            self.perm[k as usize] = i as u32;
-            *inv = k;
-        }
-        start.truncate(cells + 1);
     }
 
     /// Applies `perm` to every particle array; afterwards slot == sorted index.
@@ -324,15 +328,81 @@ impl Grid {
             },
         );
     }
+}
 
-    fn fill_bodies(&mut self, p: &Particles, input: &GridInput) {
-        let n = p.len();
-        self.hot.resize(n + HOT_PAD, NEVER_NEAR);
-        // (After a shrink the tail still holds old particles.)
-        self.hot[n..].fill(NEVER_NEAR);
-        self.cold.resize(n, Cold::default());
-        self.temp.resize(n, 0.0);
-        self.skey.resize(n, 0);
+/// The grid's arrays by sorted index: `hot`, `cold`, `skey` and `temp`.
+type SortedOut<'a> = (&'a mut Vec<Hot>, &'a mut Vec<Cold>, &'a mut Vec<u32>, &'a mut Vec<f32>);
+
+/// Fills the bodies in cell order: sorted index k from slot `perm[k]`, whose body `body` gives.
+fn fill_sorted(par: Parallelism, perm: &[u32], out: SortedOut, body: impl Fn(usize) -> Body + Sync) {
+    let (hot, cold, skey, temp) = out;
+    let n = perm.len();
+    hot.resize(n + HOT_PAD, NEVER_NEAR);
+    // (After a shrink the tail still holds old particles.)
+    hot[n..].fill(NEVER_NEAR);
+    cold.resize(n, Cold::default());
+    temp.resize(n, 0.0);
+    skey.resize(n, 0);
+    let cells = (skey.as_mut_slice(), temp.as_mut_slice());
+    let out = (&mut hot[..n], (cold.as_mut_slice(), cells));
+    type Chunk<'c> = (&'c mut [Hot], (&'c mut [Cold], (&'c mut [u32], &'c mut [f32])));
+    for_chunks(par, out, |s, (hot, (cold, (skey, temp))): Chunk| {
+        let bodies = hot.iter_mut().zip(cold.iter_mut().zip(skey.iter_mut().zip(temp.iter_mut())));
+        for ((hot, (cold, (skey, temp))), &i) in bodies.zip(&perm[s..]) {
+            let b = body(i as usize);
+            (*hot, *cold, *skey, *temp) = (b.hot, b.cold, b.key, b.temp);
+        }
+    });
+}
+
+/// The serial part of the build. Counts land one entry up, so that after the prefix sum
+/// `start[c + 1]` is where cell c begins and serves as its cursor: when the scatter is done it
+/// has moved on to where cell c + 1 begins, and `start` is the table of cell starts without a
+/// separate cursor array.
+fn counting_sort(keys: &[u32], cells: usize, start: &mut Vec<u32>, perm: &mut Vec<u32>, inv: &mut Vec<u32>) {
+    let n = keys.len();
+    start.clear();
+    start.resize(cells + 2, 0);
+    for &k in keys {
+        start[k as usize + 2] += 1;
+    }
+    // The running sum stays in a register (adding each entry to the one before it waited on
+    // that store, cell after cell).
+    let mut sum = 0;
+    for x in &mut start[2..] {
+        sum += *x;
+        *x = sum;
+    }
+    perm.resize(n, 0);
+    inv.resize(n, 0);
+    for (i, (&c, inv)) in keys.iter().zip(inv.iter_mut()).enumerate() {
+        let k = start[c as usize + 1];
+        start[c as usize + 1] += 1;
+        perm[k as usize] = i as u32;
+        *inv = k;
+    }
+    start.truncate(cells + 1);
+}
+
+/// What the contact stages read of each particle, computed by slot. (The arrays are sliced to
+/// one length, so one bounds check on a slot covers them all.)
+struct Bodies<'a> {
+    mats: [MatBody; MAX_MATERIALS],
+    pos: &'a [Vec2],
+    vel: &'a [Vec2],
+    bias: &'a [f32],
+    flags: &'a [u8],
+    material: &'a [MaterialId],
+    temperature: &'a [f32],
+    keys: &'a [u32],
+    /// Where interactors are within their per-tick move, and 1 / substeps.
+    t: f32,
+    inv_substeps: f32,
+    sleep_after: u8,
+}
+
+impl<'a> Bodies<'a> {
+    fn new(p: &'a Particles, input: &GridInput, keys: &'a [u32]) -> Bodies<'a> {
         let mut mats = [MatBody::default(); MAX_MATERIALS];
         for (id, m) in input.table.iter() {
             mats[id.index()] = MatBody {
@@ -342,37 +412,52 @@ impl Grid {
                 rigid: m.rigid,
             };
         }
-        // Sliced to one length, so one bounds check on a slot covers every array.
-        let (pos, vel, bias, flags) = (&p.pos[..n], &p.vel[..n], &p.bias[..n], &p.flags[..n]);
-        let (material, temperature) = (&p.material[..n], &p.temperature[..n]);
-        let perm = &self.perm[..n];
-        let t = input.interactor_t;
-        let inv_substeps = 1.0 / input.substeps as f32;
-        let keys = &self.keys[..n];
-        let cells = (self.skey.as_mut_slice(), self.temp.as_mut_slice());
-        let out = (&mut self.hot[..n], (self.cold.as_mut_slice(), cells));
-        type Chunk<'c> = (&'c mut [Hot], (&'c mut [Cold], (&'c mut [u32], &'c mut [f32])));
-        for_chunks(input.par, out, |s, (hot, (cold, (skey, temp))): Chunk| {
-            let bodies = hot.iter_mut().zip(cold.iter_mut().zip(skey.iter_mut().zip(temp.iter_mut())));
-            for ((hot, (cold, (skey, temp))), &i) in bodies.zip(&perm[s..]) {
-                let i = i as usize;
-                *skey = keys[i];
-                let mat = material[i].0;
-                let m = mats[mat as usize % MAX_MATERIALS];
-                let (mut pos, mut vel, bias) = (pos[i], vel[i], bias[i]);
-                if m.interactor {
-                    // Interactors sweep this tick's move (`vel`) over the substeps.
-                    pos -= vel * (1.0 - t);
-                    vel *= inv_substeps;
-                } else if m.rigid {
-                    vel = Vec2::ZERO;
-                }
-                let core = m.radius + if m.interactor { bias } else { 0.0 };
-                let reach = if m.interactor { core } else { m.reach };
-                *hot = Hot { x: pos.x, y: pos.y, radius: m.radius + bias, reach };
-                let asleep = sleep::asleep(flags[i], input.sleep_after);
-                *cold = Cold { vel, core, mat, pinned: m.rigid, asleep };
-                *temp = temperature[i];
+        let n = p.len();
+        Bodies {
+            mats,
+            pos: &p.pos[..n],
+            vel: &p.vel[..n],
+            bias: &p.bias[..n],
+            flags: &p.flags[..n],
+            material: &p.material[..n],
+            temperature: &p.temperature[..n],
+            keys: &keys[..n],
+            t: input.interactor_t,
+            inv_substeps: 1.0 / input.substeps as f32,
+            sleep_after: input.sleep_after,
+        }
+    }
+
+    /// The body of slot `i`.
+    #[inline(always)]
+    fn at(&self, i: usize) -> Body {
+        let mat = self.material[i].0;
+        let m = self.mats[mat as usize % MAX_MATERIALS];
+        let (mut pos, mut vel, bias) = (self.pos[i], self.vel[i], self.bias[i]);
+        if m.interactor {
+            // Interactors sweep this tick's move (`vel`) over the substeps.
+            pos -= vel * (1.0 - self.t);
+            vel *= self.inv_substeps;
+        } else if m.rigid {
+            vel = Vec2::ZERO;
+        }
+        let core = m.radius + if m.interactor { bias } else { 0.0 };
+        let reach = if m.interactor { core } else { m.reach };
+        let asleep = sleep::asleep(self.flags[i], self.sleep_after);
+        Body {
+            hot: Hot { x: pos.x, y: pos.y, radius: m.radius + bias, reach },
+            cold: Cold { vel, core, mat, pinned: m.rigid, asleep },
+            temp: self.temperature[i],
+            key: self.keys[i],
+        }
+    }
+
+    /// Every body in slot order into `out`.
+    fn copy(&self, par: Parallelism, out: &mut Vec<Body>) {
+        out.resize(self.keys.len(), Body::default());
+        for_chunks(par, out.as_mut_slice(), |s, out: &mut [Body]| {
+            for (i, body) in (s..).zip(out.iter_mut()) {
+                *body = self.at(i);
             }
         });
     }
@@ -405,6 +490,31 @@ mod tests {
         {
             assert_eq!(largest_contact_radius(p, table, par).to_bits(), want.to_bits(), "{par:?}");
         }
+    }
+
+    /// On more than one thread the bodies are copied in slot order beside the sort and then
+    /// gathered; on one they go straight into cell order. Both must fill the same grid.
+    #[test]
+    fn the_copy_beside_the_sort_fills_the_same_grid_as_the_direct_copy() {
+        let mut s = scenes::mixing(4000);
+        s.world.spawn_interactor(glam::vec2(60.0, 40.0), 6.0).expect("room for the interactor");
+        for _ in 0..20 {
+            s.world.step();
+        }
+        let mut grids = Vec::new();
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build();
+            pool.unwrap_or_else(|e| panic!("thread pool: {e}"))
+                .install(|| s.world.grid_pass(2, 4, false, false));
+            let g = &s.world.grid;
+            // Debug prints every float so that it reads back the same: equal text, equal grid.
+            grids.push(format!("{:?}", (&g.hot, &g.cold, &g.skey, &g.temp, &g.perm, &g.inv, &g.start)));
+        }
+        let g = &s.world.grid;
+        assert!(g.len() > 3000 && g.cold.iter().any(|c| c.mat != g.cold[0].mat), "a mixed grid");
+        assert!(g.perm.iter().enumerate().any(|(k, &i)| k != i as usize), "a sort that moves particles");
+        assert!(grids[0] == grids[1], "2 threads fill another grid than 1");
+        assert!(grids[0] == grids[2], "3 threads fill another grid than 1");
     }
 
     #[test]

@@ -74,6 +74,20 @@ pub fn for_blocks<S: Split, F: Fn(usize, S) + Sync>(par: Parallelism, block: usi
     }
 }
 
+/// Runs `a` and `b`: side by side on rayon, one after the other when serial. (Each writes only
+/// its own data, so the order changes nothing.)
+pub fn join<A: FnOnce() + Send, B: FnOnce() + Send>(par: Parallelism, a: A, b: B) {
+    match par {
+        Parallelism::Serial => {
+            a();
+            b();
+        }
+        Parallelism::Rayon { .. } => {
+            rayon::join(a, b);
+        }
+    }
+}
+
 fn split_join<S: Split, F: Fn(usize, S) + Sync>(start: usize, data: S, chunk: usize, f: &F) {
     let n = data.len();
     if n <= chunk {
