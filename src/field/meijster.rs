@@ -287,15 +287,14 @@ fn row_pass(
     sc: &mut RowScratch,
     unsettled_only: bool,
 ) -> usize {
-    let RowInput { walls, win, clamp, cols, ly } = input;
-    let (ww, wh) = (win.width() as usize, win.height() as usize);
+    let RowInput { walls, win, clamp, ly, .. } = input;
+    let ww = win.width() as usize;
     let y = win.y0 as i32 + ly as i32;
     let row = &walls.bits()[y as usize * walls.width() as usize + win.x0 as usize..][..ww];
     let (g2, ny, e2) = (&mut sc.g2[..ww], &mut sc.ny[..ww], &mut sc.e2[..ww]);
     let (dist, near) = (&mut dist[..ww], &mut near[..ww]);
-    let gather = |g2: &mut [i32], ny: &mut [i32], a, b| gather_columns(cols, wh, ly, y, a, b, g2, ny);
     if !unsettled_only {
-        gather(g2, ny, 0, ww - 1);
+        gather_columns(input, 0, ww - 1, g2, ny);
     }
     let left_edge = win.x0 == 0;
     let right_edge = win.x1 == walls.width();
@@ -315,7 +314,7 @@ fn row_pass(
                 a = b + 1;
                 continue;
             };
-            gather(g2, ny, a, b);
+            gather_columns(input, a, b, g2, ny);
             unsettled_part(whole, a + from, near, ny)
         } else {
             whole
@@ -330,19 +329,11 @@ fn row_pass(
     beyond
 }
 
-/// Gathers columns a..=b of window row `ly` (map row `y`) from the strip-major column pass:
-/// squared vertical distance to the column's nearest opposite pixel (-1 for none) and its row.
-#[allow(clippy::too_many_arguments)]
-fn gather_columns(
-    cols: &[u16],
-    wh: usize,
-    ly: usize,
-    y: i32,
-    a: usize,
-    b: usize,
-    g2: &mut [i32],
-    ny: &mut [i32],
-) {
+/// Gathers columns a..=b of the input's window row from the strip-major column pass: squared
+/// vertical distance to the column's nearest opposite pixel (-1 for none) and its row.
+fn gather_columns(input: RowInput, a: usize, b: usize, g2: &mut [i32], ny: &mut [i32]) {
+    let RowInput { win, cols, ly, .. } = input;
+    let (wh, y) = (win.height() as usize, win.y0 as i32 + ly as i32);
     let mut x = a;
     while x <= b {
         let end = (x / STRIP * STRIP + STRIP - 1).min(b);
