@@ -32,8 +32,32 @@ pub struct Surface {
     pub distance: f32,
 }
 
-/// The best candidate so far: squared distance, closest point, its pixel.
-type Best = Option<(f32, Vec2, (i32, i32))>;
+/// `x.floor() as i32` without the call: `floor` is a libm call on baseline x86-64, and the
+/// push-out takes several per query (a sixth of its instructions went there). Truncation is the
+/// floor except for negative non-integers, which it rounds up by one; saturating like `as`.
+#[inline(always)]
+fn floor_i32(x: f32) -> i32 {
+    let t = x as i32;
+    t.saturating_sub(((t as f32) > x) as i32)
+}
+
+/// The best candidate so far: squared distance, closest point, its pixel. Before any candidate
+/// the distance is infinite (a plain struct, not an `Option`: the candidate loops compare one
+/// float instead of matching a tag).
+#[derive(Clone, Copy)]
+struct Best {
+    d2: f32,
+    z: Vec2,
+    q: (i32, i32),
+}
+
+impl Best {
+    const NONE: Best = Best { d2: f32::INFINITY, z: Vec2::ZERO, q: (0, 0) };
+
+    fn found(&self) -> bool {
+        self.d2 < f32::INFINITY
+    }
+}
 
 /// A query point prepared for the candidate search.
 struct Query {
@@ -50,8 +74,8 @@ fn consider(best: &mut Best, p: Vec2, q: (i32, i32)) {
     let lo = Vec2::new(q.0 as f32, q.1 as f32);
     let z = p.clamp(lo, lo + Vec2::ONE);
     let d2 = (p - z).length_squared();
-    if best.is_none_or(|(b, _, _)| d2 < b) {
-        *best = Some((d2, z, q));
+    if d2 < best.d2 {
+        *best = Best { d2, z, q };
     }
 }
 
@@ -62,7 +86,7 @@ impl SignedField {
         }
         let limit = (self.width.max(self.height) as f32) * 2.0 + 4.0;
         let p = p.clamp(Vec2::splat(-limit), Vec2::splat(limit));
-        let c = (p.x.floor() as i32, p.y.floor() as i32);
+        let c = (floor_i32(p.x), floor_i32(p.y));
         Some(Query { p, c, inside: self.is_wall_px(c.0, c.1) })
     }
 
@@ -71,7 +95,7 @@ impl SignedField {
     /// nearest opposite pixels of the others. This is all a method's nearest-point map says.
     fn candidates(&self, q: &Query) -> Best {
         let cc = (q.c.0.clamp(0, self.width as i32 - 1), q.c.1.clamp(0, self.height as i32 - 1));
-        let mut best = None;
+        let mut best = Best::NONE;
         for dy in -1..=1 {
             for dx in -1..=1 {
                 let n = (cc.0 + dx, cc.1 + dy);
@@ -93,19 +117,25 @@ impl SignedField {
     /// centre of any of the 3x3 pixels (thin Voronoi slivers between centres; on random thin
     /// maps the candidates alone were off by up to about 0.013 px at 1 point in 10^4).
     fn verify(&self, q: &Query, mut best: Best, limit: f32) -> Best {
-        let r = best.map_or(limit, |(d2, _, _)| d2.sqrt().min(limit));
+        let r = best.d2.sqrt().min(limit);
         if !r.is_finite() {
             return best;
         }
         // Beyond the clamp the field knows nothing anyway; this also bounds the scan for a
         // huge radius.
         let r = r.min(self.max_dist as f32 + 2.0);
-        let (y0, y1) = ((q.p.y - r).floor() as i32, (q.p.y + r).floor() as i32);
+        let (y0, y1) = (floor_i32(q.p.y - r), floor_i32(q.p.y + r));
         for y in y0..=y1 {
             let gy = (y as f32 - q.p.y).max(q.p.y - (y as f32 + 1.0)).max(0.0);
             let half = (r * r - gy * gy).max(0.0).sqrt();
-            for x in (q.p.x - half).floor() as i32..=(q.p.x + half).floor() as i32 {
-                if self.is_wall_px(x, y) != q.inside {
+            // The row's distances (none outside the map): a pixel is a wall when its distance
+            // is positive or it lies outside, as `is_wall_px` says, in one lookup.
+            let w = self.width as usize;
+            let row = (y >= 0 && (y as u32) < self.height).then(|| &self.dist[y as usize * w..][..w]);
+            for x in floor_i32(q.p.x - half)..=floor_i32(q.p.x + half) {
+                // A negative x wraps to a huge index, outside the row.
+                let wall = row.and_then(|row| row.get(x as usize)).is_none_or(|&d| d > 0.0);
+                if wall != q.inside {
                     consider(&mut best, q.p, (x, y));
                 }
             }
@@ -115,7 +145,10 @@ impl SignedField {
 
     /// Turns the winning square into a surface point with its normal.
     fn surface(&self, q: &Query, best: Best) -> Option<Surface> {
-        let (d2, z, sq) = best?;
+        if !best.found() {
+            return None;
+        }
+        let Best { d2, z, q: sq } = best;
         let dist = d2.sqrt();
         let away = if q.inside { z - q.p } else { q.p - z };
         let normal = if dist > 0.0 {
@@ -189,6 +222,17 @@ mod tests {
 
     fn angle(a: Vec2, b: Vec2) -> f32 {
         libm::atan2f(a.perp_dot(b), a.dot(b)).abs()
+    }
+
+    #[test]
+    fn floor_i32_is_floor_then_cast() {
+        let mut rng = SplitMix64::new(3);
+        let mut xs = vec![0.0, -0.0, 0.5, -0.5, 1.0, -1.0, -1.5, 2.999_999_8, -3.000_000_2, f32::NAN];
+        xs.extend([f32::INFINITY, f32::NEG_INFINITY, 3e9, -3e9, -2_147_483_648.0, -2_147_483_904.0]);
+        xs.extend((0..10_000).map(|_| ((rng.next_u64() >> 40) as f32 / (1u64 << 20) as f32 - 8.0) * 100.0));
+        for x in xs {
+            assert_eq!(floor_i32(x), x.floor() as i32, "{x}");
+        }
     }
 
     #[test]
