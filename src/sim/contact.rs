@@ -74,8 +74,11 @@ const TIE_DIRS: [Vec2; 16] = {
 };
 
 /// Direction from j to i for exactly coincident particles: hashed from the pair's ids,
-/// antisymmetric (i and j get opposite directions).
-#[inline]
+/// antisymmetric (i and j get opposite directions). Rare, and kept out of line: inlined, its
+/// hash of the particle's own id was hoisted out of the candidate loops and computed for every
+/// range.
+#[cold]
+#[inline(never)]
 pub fn tie_break(id_i: u32, id_j: u32) -> Vec2 {
     let (lo, hi) = if id_i < id_j { (id_i, id_j) } else { (id_j, id_i) };
     let h = (lo as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (hi as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
@@ -150,13 +153,14 @@ struct Law {
 fn pair<'g, const HEAT: bool, const SLEEP: bool>(
     me: &Me,
     law: Law,
-    (j, h): (usize, &Hot),
+    j: usize,
     geo: PairGeometry,
-    other: impl FnOnce() -> &'g Cold,
+    (hot, cold): (&'g [Hot], &'g [Cold]),
 ) -> Option<PairHit> {
-    let touch = me.hot.radius + h.radius;
-    let cut = if HEAT { me.hot.reach + h.reach } else { touch };
-    let c = other();
+    // The distance test's cut is the sum of radii, or with heat of reaches (then the radii are
+    // read here).
+    let (touch, cut) = if HEAT { (me.hot.radius + hot[j].radius, geo.cut) } else { (geo.cut, geo.cut) };
+    let c = &cold[j];
     // Two sleepers stay put: no force between them (with heat, only the conductance counts,
     // for the heat stage's rate clamp).
     let both_asleep = SLEEP && me.cold.asleep && c.asleep;
@@ -271,10 +275,8 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
     }
 
     #[inline(always)]
-    fn pair(&self, me: &Me<'g>, j: usize, h: &Hot, geo: PairGeometry) -> Option<PairHit> {
-        // The cold half is looked up (and bounds-checked) only past the distance test.
-        let cold = &self.grid.cold;
-        pair::<HEAT, SLEEP>(me, self.law, (j, h), geo, || &cold[j])
+    fn pair(&self, me: &Me<'g>, j: usize, geo: PairGeometry) -> Option<PairHit> {
+        pair::<HEAT, SLEEP>(me, self.law, j, geo, (&self.grid.hot, &self.grid.cold))
     }
 
     #[inline(always)]

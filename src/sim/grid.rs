@@ -8,9 +8,9 @@
 //! cell-ordered copy of what they need (`Hot` for the distance test of every candidate, `Cold`
 //! for touching pairs), so the three neighbour rows of a particle are contiguous ranges. All of
 //! it is deterministic: a stable sort of integer keys (keys and body copies in parallel chunks,
-//! the counting itself serial in slot order). On more than one thread the serial counting runs
-//! beside the body copy, which is then made in slot order and gathered into cell order: the
-//! same grid, with the sort off the critical path.
+//! the counting itself serial in slot order). The serial counting runs beside the body copy,
+//! which is made in slot order and gathered into cell order after: on more than one thread the
+//! sort is off the critical path, and on one the copy streams the particle arrays in order.
 
 use super::config::Parallelism;
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable, Phase};
@@ -203,11 +203,8 @@ impl Grid {
     #[inline(always)]
     pub fn cell_at(&self, k: usize) -> Cell {
         let key = self.skey[k] as usize;
-        Cell {
-            end: self.start[key + 1] as usize,
-            rows: self.cell_rows(key),
-            dormant: self.dormant_around(key),
-        }
+        let (end, rows) = self.cell_rows(key);
+        Cell { end, rows, dormant: self.dormant_around(key) }
     }
 
     /// The candidate ranges of sorted index `k` (`Cell::ranges`).
@@ -223,15 +220,16 @@ impl Grid {
         [key - self.gw, key, key + self.gw].iter().all(|&c| !self.awake[c - 1..=c + 1].iter().any(|&a| a))
     }
 
-    /// The three rows of three cells around `key`: no clamping and no division, because the
-    /// cells of particles lie inside a ring of cells that stay empty (`build`).
+    /// Where cell `key` ends, and its three rows of three cells: no clamping and no division,
+    /// because the cells of particles lie inside a ring of cells that stay empty (`build`). The
+    /// starts of all nine cells come from one slice (one bounds check for the slice, and
+    /// register compares for the entries).
     #[inline(always)]
-    fn cell_rows(&self, key: usize) -> [(usize, usize); 3] {
-        let row = |c: usize| {
-            let starts: &[u32; 4] = self.start[c - 1..c + 3].try_into().expect("four cell starts");
-            (starts[0] as usize, starts[3] as usize)
-        };
-        [row(key - self.gw), row(key), row(key + self.gw)]
+    fn cell_rows(&self, key: usize) -> (usize, [(usize, usize); 3]) {
+        let gw = self.gw;
+        let starts = &self.start[key - gw - 1..key + gw + 3];
+        let row = |first: usize| (starts[first] as usize, starts[first + 3] as usize);
+        (starts[gw + 2] as usize, [row(0), row(gw), row(2 * gw)])
     }
 
     /// Sorts `p` by cell; with `reorder`, moves the particle arrays into cell order.
@@ -258,25 +256,14 @@ impl Grid {
         let (keys, by_slot) = (&self.keys, &mut self.by_slot);
         let (start, perm, inv) = (&mut self.start, &mut self.perm, &mut self.inv);
         let bodies = Bodies::new(p, input, keys);
-        if matches!(input.par, Parallelism::Rayon { .. }) && rayon::current_num_threads() > 1 {
-            // The serial counting sort runs beside a copy of the bodies in slot order (on one
-            // thread while the others copy; it then helps with the copy), which is gathered
-            // into cell order after.
-            join(
-                input.par,
-                || counting_sort(keys, cells, start, perm, inv),
-                || bodies.copy(input.par, by_slot),
-            );
-            let by_slot = &*by_slot;
-            let out = (&mut self.hot, &mut self.cold, &mut self.skey, &mut self.temp);
-            fill_sorted(input.par, perm, out, |i| by_slot[i]);
-        } else {
-            // On one thread the copy would only add a pass: the bodies go straight into cell
-            // order. The same values either way.
-            counting_sort(keys, cells, start, perm, inv);
-            let out = (&mut self.hot, &mut self.cold, &mut self.skey, &mut self.temp);
-            fill_sorted(input.par, perm, out, |i| bodies.at(i));
-        }
+        // The serial counting sort runs beside a copy of the bodies in slot order (on one
+        // thread while the others copy; it then helps with the copy), which is gathered into
+        // cell order after. On one thread the same two passes run one after the other: the
+        // copy streams the particle arrays once, in order, so the gather reads one body per
+        // index instead of seven arrays.
+        join(input.par, || counting_sort(keys, cells, start, perm, inv), || bodies.copy(input.par, by_slot));
+        let out = (&mut self.hot, &mut self.cold, &mut self.skey, &mut self.temp);
+        fill_sorted(input.par, perm, by_slot, out);
         if input.reorder {
             self.reorder(p, input.par);
         }
@@ -333,8 +320,8 @@ impl Grid {
 /// The grid's arrays by sorted index: `hot`, `cold`, `skey` and `temp`.
 type SortedOut<'a> = (&'a mut Vec<Hot>, &'a mut Vec<Cold>, &'a mut Vec<u32>, &'a mut Vec<f32>);
 
-/// Fills the bodies in cell order: sorted index k from slot `perm[k]`, whose body `body` gives.
-fn fill_sorted(par: Parallelism, perm: &[u32], out: SortedOut, body: impl Fn(usize) -> Body + Sync) {
+/// Fills the bodies in cell order: sorted index k from slot `perm[k]`.
+fn fill_sorted(par: Parallelism, perm: &[u32], by_slot: &[Body], out: SortedOut) {
     let (hot, cold, skey, temp) = out;
     let n = perm.len();
     hot.resize(n + HOT_PAD, NEVER_NEAR);
@@ -349,7 +336,7 @@ fn fill_sorted(par: Parallelism, perm: &[u32], out: SortedOut, body: impl Fn(usi
     for_chunks(par, out, |s, (hot, (cold, (skey, temp))): Chunk| {
         let bodies = hot.iter_mut().zip(cold.iter_mut().zip(skey.iter_mut().zip(temp.iter_mut())));
         for ((hot, (cold, (skey, temp))), &i) in bodies.zip(&perm[s..]) {
-            let b = body(i as usize);
+            let b = by_slot[i as usize];
             (*hot, *cold, *skey, *temp) = (b.hot, b.cold, b.key, b.temp);
         }
     });
@@ -384,8 +371,7 @@ fn counting_sort(keys: &[u32], cells: usize, start: &mut Vec<u32>, perm: &mut Ve
     start.truncate(cells + 1);
 }
 
-/// What the contact stages read of each particle, computed by slot. (The arrays are sliced to
-/// one length, so one bounds check on a slot covers them all.)
+/// What the contact stages read of each particle, computed by slot.
 struct Bodies<'a> {
     mats: [MatBody; MAX_MATERIALS],
     pos: &'a [Vec2],
@@ -428,12 +414,17 @@ impl<'a> Bodies<'a> {
         }
     }
 
-    /// The body of slot `i`.
+    /// The body of one slot from its fields.
     #[inline(always)]
-    fn at(&self, i: usize) -> Body {
-        let mat = self.material[i].0;
+    fn body(
+        &self,
+        (mut pos, mut vel, bias): (Vec2, Vec2, f32),
+        flags: u8,
+        mat: u8,
+        temp: f32,
+        key: u32,
+    ) -> Body {
         let m = self.mats[mat as usize % MAX_MATERIALS];
-        let (mut pos, mut vel, bias) = (self.pos[i], self.vel[i], self.bias[i]);
         if m.interactor {
             // Interactors sweep this tick's move (`vel`) over the substeps.
             pos -= vel * (1.0 - self.t);
@@ -443,12 +434,12 @@ impl<'a> Bodies<'a> {
         }
         let core = m.radius + if m.interactor { bias } else { 0.0 };
         let reach = if m.interactor { core } else { m.reach };
-        let asleep = sleep::asleep(self.flags[i], self.sleep_after);
+        let asleep = sleep::asleep(flags, self.sleep_after);
         Body {
             hot: Hot { x: pos.x, y: pos.y, radius: m.radius + bias, reach },
             cold: Cold { vel, core, mat, pinned: m.rigid, asleep },
-            temp: self.temperature[i],
-            key: self.keys[i],
+            temp,
+            key,
         }
     }
 
@@ -456,8 +447,14 @@ impl<'a> Bodies<'a> {
     fn copy(&self, par: Parallelism, out: &mut Vec<Body>) {
         out.resize(self.keys.len(), Body::default());
         for_chunks(par, out.as_mut_slice(), |s, out: &mut [Body]| {
-            for (i, body) in (s..).zip(out.iter_mut()) {
-                *body = self.at(i);
+            // Every input cut to the chunk: its length is the loop's, so no index is checked.
+            let r = s..s + out.len();
+            let (pos, vel, bias) = (&self.pos[r.clone()], &self.vel[r.clone()], &self.bias[r.clone()]);
+            let (flags, material) = (&self.flags[r.clone()], &self.material[r.clone()]);
+            let (temperature, keys) = (&self.temperature[r.clone()], &self.keys[r]);
+            for (k, body) in out.iter_mut().enumerate() {
+                let motion = (pos[k], vel[k], bias[k]);
+                *body = self.body(motion, flags[k], material[k].0, temperature[k], keys[k]);
             }
         });
     }
@@ -492,10 +489,10 @@ mod tests {
         }
     }
 
-    /// On more than one thread the bodies are copied in slot order beside the sort and then
-    /// gathered; on one they go straight into cell order. Both must fill the same grid.
+    /// The bodies are copied in slot order beside the sort (on its own thread, or after it on
+    /// one) and then gathered: every thread count must fill the same grid.
     #[test]
-    fn the_copy_beside_the_sort_fills_the_same_grid_as_the_direct_copy() {
+    fn the_grid_is_the_same_on_1_2_and_3_threads() {
         let mut s = scenes::mixing(4000);
         s.world.spawn_interactor(glam::vec2(60.0, 40.0), 6.0).expect("room for the interactor");
         for _ in 0..20 {
@@ -538,7 +535,7 @@ mod tests {
             let key = g.skey[k] as usize;
             let (cx, cy) = (key % gw, key / gw);
             assert!(cx >= 1 && cx + 1 < gw && cy >= 1 && cy + 1 < gh, "cell ({cx}, {cy}) of {gw}x{gh}");
-            let [up, own, down] = g.cell_rows(key);
+            let [up, own, down] = g.cell_rows(key).1;
             assert!(up.0 <= up.1 && own.0 <= k && k < own.1 && down.0 <= down.1);
         }
     }

@@ -9,8 +9,8 @@
 //! bits.
 
 use super::config::Parallelism;
-use super::grid::{Grid, Hot};
-use super::near4::{Near4, PairGeometry};
+use super::grid::{Cell, Grid, Hot};
+use super::near4::{Near4, PairGeometry, Probe};
 use super::par::for_blocks;
 
 /// Particles per block: a thirty-second of them, so that each round has sixteen pairs of blocks
@@ -41,9 +41,9 @@ pub trait PairKernel: Sync {
     /// `me` needs no pairs when no awake particle is near (a sleeper, for the contact stage:
     /// sleep.rs); its sum then stays empty.
     fn rests(&self, me: &Self::Me) -> bool;
-    /// The pair of `me` with the near candidate of sorted index `j` (its `Hot` and the pair's
-    /// geometry given); `None` if they do not interact.
-    fn pair(&self, me: &Self::Me, j: usize, h: &Hot, geo: PairGeometry) -> Option<Self::Hit>;
+    /// The pair of `me` with the near candidate of sorted index `j` (the pair's geometry
+    /// given); `None` if they do not interact.
+    fn pair(&self, me: &Self::Me, j: usize, geo: PairGeometry) -> Option<Self::Hit>;
     /// Adds the hit to `me`'s side.
     fn mine(&self, me: &Self::Me, acc: &mut Self::Acc, hit: &Self::Hit);
     /// Adds the hit to the other side (the reaction).
@@ -60,7 +60,7 @@ pub trait PairKernel: Sync {
 fn visit<K: PairKernel, const SYM: bool>(
     kernel: &K,
     g: &Grid,
-    me: &K::Me,
+    (me, probe): (&K::Me, &Probe),
     (lo, hi): (usize, usize),
     mine: &mut K::Acc,
     out: &mut [K::Acc],
@@ -72,7 +72,7 @@ fn visit<K: PairKernel, const SYM: bool>(
     while j < hi {
         let group = g.hot[j..j + 4].try_into().expect("four candidates");
         let valid = (1u32 << (hi - j).min(4)) - 1;
-        let near = Near4::test(kernel.hot(me), group, K::BY_REACH);
+        let near = Near4::test(probe, group, K::BY_REACH);
         let mut bits = near.bits & valid;
         if bits != 0 {
             let geo = near.geometry(K::NORMALS);
@@ -80,7 +80,7 @@ fn visit<K: PairKernel, const SYM: bool>(
                 let lane = bits.trailing_zeros() as usize;
                 bits &= bits - 1;
                 let k = j + lane;
-                if let Some(hit) = kernel.pair(me, k, &g.hot[k], geo.lane(lane)) {
+                if let Some(hit) = kernel.pair(me, k, geo.lane(lane)) {
                     kernel.mine(me, mine, &hit);
                     if SYM {
                         kernel.theirs(me, &mut out[k - s], &hit);
@@ -181,35 +181,57 @@ fn visit_block_in<K: PairKernel>(kernel: &K, g: &Grid, s: usize, block: usize, s
     while k < e {
         let cell = g.cell_at(k);
         let end = cell.end.min(e);
-        let [up, own, down] = cell.rows;
         // Most cells lie inside the block pair with all three rows: then the pairs before the
         // block and past the next one are empty, and only the own row right of `k` and the
-        // row below are visited, both with the other side's share.
-        let inside = up.0 >= before && own.0 >= before && own.1 <= past && down.1 <= past;
-        for k in k..end {
-            let me = kernel.me(k);
-            if cell.dormant && kernel.rests(&me) {
-                // Nothing awake within reach: no particle paired with `k` either.
-                continue;
+        // row below are visited, both with the other side's share. The two kinds of cell run
+        // separate loops, so the inside loop carries none of the edge's clipped ranges.
+        let [up, own, down] = cell.rows;
+        let bounds = (before, past);
+        if up.0 >= before && own.0 >= before && own.1 <= past && down.1 <= past {
+            for k in k..end {
+                visit_particle::<K, true>(kernel, g, &cell, k, (s, bounds), sums);
             }
-            let [up, left, right, down] = cell.ranges(k);
-            let mut mine = K::Acc::default();
-            if inside {
-                visit::<K, true>(kernel, g, &me, right, &mut mine, sums, s);
-                visit::<K, true>(kernel, g, &me, down, &mut mine, sums, s);
-            } else {
-                // Lower indices of this block were paired with `k` when they were `me`.
-                visit::<K, false>(kernel, g, &me, (up.0, up.1.min(before)), &mut mine, sums, s);
-                visit::<K, false>(kernel, g, &me, (left.0, left.1.min(before)), &mut mine, sums, s);
-                visit::<K, true>(kernel, g, &me, (right.0, right.1.min(past)), &mut mine, sums, s);
-                visit::<K, false>(kernel, g, &me, (right.0.max(past), right.1), &mut mine, sums, s);
-                visit::<K, true>(kernel, g, &me, (down.0, down.1.min(past)), &mut mine, sums, s);
-                visit::<K, false>(kernel, g, &me, (down.0.max(past), down.1), &mut mine, sums, s);
+        } else {
+            for k in k..end {
+                visit_particle::<K, false>(kernel, g, &cell, k, (s, bounds), sums);
             }
-            kernel.merge(&mut sums[k - s], mine);
         }
         k = end;
     }
+}
+
+/// The pairs of sorted index `k` of `cell` into its own sum, which is then merged into the
+/// block's (which starts at `s`; `bounds`: the pairs before and past it, `visit_block_in`).
+#[inline(always)]
+fn visit_particle<K: PairKernel, const INSIDE: bool>(
+    kernel: &K,
+    g: &Grid,
+    cell: &Cell,
+    k: usize,
+    (s, (before, past)): (usize, (usize, usize)),
+    sums: &mut [K::Acc],
+) {
+    let me = kernel.me(k);
+    if cell.dormant && kernel.rests(&me) {
+        // Nothing awake within reach: no particle paired with `k` either.
+        return;
+    }
+    let me = (&me, &Probe::new(kernel.hot(&me), K::BY_REACH));
+    let [up, left, right, down] = cell.ranges(k);
+    let mut mine = K::Acc::default();
+    if INSIDE {
+        visit::<K, true>(kernel, g, me, right, &mut mine, sums, s);
+        visit::<K, true>(kernel, g, me, down, &mut mine, sums, s);
+    } else {
+        // Lower indices of this block were paired with `k` when they were `me`.
+        visit::<K, false>(kernel, g, me, (up.0, up.1.min(before)), &mut mine, sums, s);
+        visit::<K, false>(kernel, g, me, (left.0, left.1.min(before)), &mut mine, sums, s);
+        visit::<K, true>(kernel, g, me, (right.0, right.1.min(past)), &mut mine, sums, s);
+        visit::<K, false>(kernel, g, me, (right.0.max(past), right.1), &mut mine, sums, s);
+        visit::<K, true>(kernel, g, me, (down.0, down.1.min(past)), &mut mine, sums, s);
+        visit::<K, false>(kernel, g, me, (down.0.max(past), down.1), &mut mine, sums, s);
+    }
+    kernel.merge(&mut sums[k - s], mine);
 }
 
 #[cfg(test)]
@@ -255,7 +277,7 @@ mod tests {
         fn rests(&self, _: &Hot) -> bool {
             false
         }
-        fn pair(&self, _: &Hot, _: usize, _: &Hot, _: PairGeometry) -> Option<()> {
+        fn pair(&self, _: &Hot, _: usize, _: PairGeometry) -> Option<()> {
             Some(())
         }
         fn mine(&self, _: &Hot, acc: &mut u32, _: &()) {

@@ -97,8 +97,9 @@ impl<'g> PairKernel for Exchange<'g> {
     }
 
     #[inline(always)]
-    fn pair(&self, me: &Me<'g>, j: usize, h: &Hot, geo: PairGeometry) -> Option<f32> {
-        let reach = me.hot.reach + h.reach;
+    fn pair(&self, me: &Me<'g>, j: usize, geo: PairGeometry) -> Option<f32> {
+        // The sum of reaches: the cut of the distance test (`BY_REACH`).
+        let reach = geo.cut;
         let kappa = me.kappa[self.grid.cold[j].mat as usize % MAX_MATERIALS];
         if kappa == 0.0 {
             return None;

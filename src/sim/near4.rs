@@ -9,14 +9,15 @@
 //! count, and the contact stage 5–15 % faster.
 //!
 //! The distance and the unit direction of a near pair were a square root and two divisions per
-//! pair, each waiting on the one before; four square roots (glam's `Vec4::sqrt` takes them lane
-//! by lane on SSE2) and two vector divisions give them for the whole group (`Near4::geometry`). Measured against the scalar forms: 6 % fewer
-//! mispredicted branches, 1.4 % more instructions, no difference in time (interleaved runs of
-//! `bench sim --quick`); it is kept because it needs no `unsafe` and keeps the pair laws short.
+//! pair, each waiting on the one before; one vector square root and two vector divisions give
+//! them for the whole group (`Near4::geometry`). The one particle's side of the test is splat
+//! once per particle (`Probe`), and the group's cuts go with its geometry, so the pair laws
+//! never read the candidate's `Hot` again.
 //!
 //! Bit-identical to the scalar forms `dx * dx + dy * dy < cut * cut`, `d2.sqrt()` and
 //! `(dx / d, dy / d)`: the same IEEE operations in the same order, lane by lane, no fused
-//! multiply-add (glam's `Vec4` is SSE2 on x86-64 and scalar elsewhere).
+//! multiply-add (glam's `Vec4` is SSE2 on x86-64 and scalar elsewhere; IEEE square roots are
+//! correctly rounded in every form).
 
 use super::grid::Hot;
 use glam::{Mat4, Vec2, Vec4};
@@ -29,6 +30,7 @@ pub struct Near4 {
     dx: Vec4,
     dy: Vec4,
     d2: Vec4,
+    cut: Vec4,
 }
 
 /// The geometry of the four pairs of a group (meaningless in lanes that are not near).
@@ -36,45 +38,80 @@ pub struct Geometry {
     d: [f32; 4],
     nx: [f32; 4],
     ny: [f32; 4],
+    cut: [f32; 4],
 }
 
-/// One pair's geometry: distance, and the direction from the candidate to the particle.
+/// One pair's geometry: distance, the direction from the candidate to the particle, and the
+/// cut the pair was tested against (so the pair laws need not read the candidate again).
 #[derive(Clone, Copy, Debug)]
 pub struct PairGeometry {
     pub d: f32,
     /// `(dx, dy) / d`: not finite for coincident particles (the pair law tie-breaks those).
     pub n: Vec2,
+    /// The sum of the two radii, or of the two reaches (`by_reach`).
+    pub cut: f32,
+}
+
+/// One particle's side of the distance test, splat across the four lanes: made once per
+/// particle, not once per range of candidates.
+#[derive(Clone, Copy)]
+pub struct Probe {
+    x: Vec4,
+    y: Vec4,
+    size: Vec4,
+}
+
+impl Probe {
+    /// `me` as the test sees it (its radius, or its reach with `by_reach`).
+    #[inline(always)]
+    pub fn new(me: &Hot, by_reach: bool) -> Self {
+        let size = if by_reach { me.reach } else { me.radius };
+        Probe { x: Vec4::splat(me.x), y: Vec4::splat(me.y), size: Vec4::splat(size) }
+    }
 }
 
 impl Near4 {
-    /// Tests the group `group` against `me` (radii, or reaches with `by_reach`).
+    /// Tests the group `group` against `me` (radii, or reaches with `by_reach`, as `me` was
+    /// made).
     #[inline(always)]
-    pub fn test(me: &Hot, group: &[Hot; 4], by_reach: bool) -> Self {
+    pub fn test(me: &Probe, group: &[Hot; 4], by_reach: bool) -> Self {
         let [a, b, c, d] = group.map(|h| Vec4::new(h.x, h.y, h.radius, h.reach));
         // Transposed: a vector per field across the four candidates.
         let t = Mat4::from_cols(a, b, c, d).transpose();
         let sizes = if by_reach { t.w_axis } else { t.z_axis };
-        let dx = Vec4::splat(me.x) - t.x_axis;
-        let dy = Vec4::splat(me.y) - t.y_axis;
+        let dx = me.x - t.x_axis;
+        let dy = me.y - t.y_axis;
         let d2 = dx * dx + dy * dy;
-        let cut = Vec4::splat(if by_reach { me.reach } else { me.radius }) + sizes;
-        Self { bits: d2.cmplt(cut * cut).bitmask(), dx, dy, d2 }
+        let cut = me.size + sizes;
+        Self { bits: d2.cmplt(cut * cut).bitmask(), dx, dy, d2, cut }
     }
 
     /// Distances of the four lanes, and with `normals` their unit directions.
     #[inline(always)]
     pub fn geometry(&self, normals: bool) -> Geometry {
-        let d = self.d2.sqrt();
+        let d = sqrt4(self.d2);
         let (nx, ny) =
             if normals { ((self.dx / d).to_array(), (self.dy / d).to_array()) } else { ([0.0; 4], [0.0; 4]) };
-        Geometry { d: d.to_array(), nx, ny }
+        Geometry { d: d.to_array(), nx, ny, cut: self.cut.to_array() }
     }
+}
+
+/// The four square roots in one instruction where the CPU has one (SSE on x86-64; glam's
+/// `Vec4::sqrt` takes them lane by lane). IEEE square roots are correctly rounded, so both give
+/// the same bits.
+#[inline(always)]
+fn sqrt4(v: Vec4) -> Vec4 {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: SSE is part of every x86-64 CPU (the baseline target).
+    return unsafe { std::arch::x86_64::_mm_sqrt_ps(v.into()) }.into();
+    #[cfg(not(target_arch = "x86_64"))]
+    return v.sqrt();
 }
 
 impl Geometry {
     #[inline(always)]
     pub fn lane(&self, k: usize) -> PairGeometry {
-        PairGeometry { d: self.d[k], n: Vec2::new(self.nx[k], self.ny[k]) }
+        PairGeometry { d: self.d[k], n: Vec2::new(self.nx[k], self.ny[k]), cut: self.cut[k] }
     }
 }
 
@@ -93,7 +130,7 @@ mod tests {
             let d2 = dx * dx + dy * dy;
             bits |= ((d2 < cut * cut) as u32) << k;
             let d = d2.sqrt();
-            PairGeometry { d, n: Vec2::new(dx, dy) / d }
+            PairGeometry { d, n: Vec2::new(dx, dy) / d, cut }
         });
         (bits, geo)
     }
@@ -108,13 +145,14 @@ mod tests {
             let me = hot();
             let group = [hot(), hot(), hot(), hot()];
             for by_reach in [false, true] {
-                let test = Near4::test(&me, &group, by_reach);
+                let test = Near4::test(&Probe::new(&me, by_reach), &group, by_reach);
                 let (bits, want) = scalar(&me, &group, by_reach);
                 assert_eq!(test.bits, bits);
                 let geo = test.geometry(true);
                 for (k, w) in want.iter().enumerate() {
                     let g = geo.lane(k);
-                    assert_eq!([g.d, g.n.x, g.n.y].map(f32::to_bits), [w.d, w.n.x, w.n.y].map(f32::to_bits));
+                    let bits = |g: PairGeometry| [g.d, g.n.x, g.n.y, g.cut].map(f32::to_bits);
+                    assert_eq!(bits(g), bits(*w));
                 }
                 near += bits.count_ones();
             }
@@ -128,7 +166,7 @@ mod tests {
         let me = Hot { x: 1.0, y: 1.0, radius: 2.0, reach: 3.0 };
         let pad = Hot { x: f32::NAN, y: f32::NAN, radius: f32::NAN, reach: f32::NAN };
         let group = [me, pad, me, pad];
-        assert_eq!(Near4::test(&me, &group, false).bits, 0b0101);
-        assert_eq!(Near4::test(&me, &group, true).bits, 0b0101);
+        assert_eq!(Near4::test(&Probe::new(&me, false), &group, false).bits, 0b0101);
+        assert_eq!(Near4::test(&Probe::new(&me, true), &group, true).bits, 0b0101);
     }
 }
