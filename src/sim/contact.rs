@@ -155,11 +155,11 @@ fn pair<'g, const HEAT: bool, const SLEEP: bool>(
     law: Law,
     j: usize,
     geo: PairGeometry,
-    (hot, cold): (&'g [Hot], &'g [Cold]),
+    (radius, cold): (&'g [f32], &'g [Cold]),
 ) -> Option<PairHit> {
     // The distance test's cut is the sum of radii, or with heat of reaches (then the radii are
     // read here).
-    let (touch, cut) = if HEAT { (me.hot.radius + hot[j].radius, geo.cut) } else { (geo.cut, geo.cut) };
+    let (touch, cut) = if HEAT { (me.hot.radius + radius[j], geo.cut) } else { (geo.cut, geo.cut) };
     let c = &cold[j];
     // Two sleepers stay put: no force between them (with heat, only the conductance counts,
     // for the heat stage's rate clamp).
@@ -259,7 +259,7 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
     #[inline(always)]
     fn me(&self, k: usize) -> Me<'g> {
         let cold = self.grid.cold[k];
-        Me { index: k as u32, hot: self.grid.hot[k], cold, row: &self.pairs[cold.mat as usize] }
+        Me { index: k as u32, hot: self.grid.hot(k), cold, row: &self.pairs[cold.mat as usize] }
     }
 
     #[inline(always)]
@@ -276,7 +276,7 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
 
     #[inline(always)]
     fn pair(&self, me: &Me<'g>, j: usize, geo: PairGeometry) -> Option<PairHit> {
-        pair::<HEAT, SLEEP>(me, self.law, j, geo, (&self.grid.hot, &self.grid.cold))
+        pair::<HEAT, SLEEP>(me, self.law, j, geo, (&self.grid.hot.radius, &self.grid.cold))
     }
 
     #[inline(always)]

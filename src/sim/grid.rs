@@ -20,10 +20,9 @@ use super::store::Particles;
 use glam::Vec2;
 use std::sync::atomic::{AtomicU32, Ordering};
 
-/// What the contact test reads of a particle for every candidate pair, in cell order: 16
-/// bytes, so the three neighbour rows are contiguous runs of these and a cache line holds four.
+/// What the contact test reads of a particle for every candidate pair (one entry of
+/// `HotLanes`).
 #[derive(Clone, Copy, Debug, Default)]
-#[repr(C, align(16))]
 pub struct Hot {
     pub x: f32,
     pub y: f32,
@@ -45,6 +44,18 @@ pub struct Cold {
     pub pinned: bool,
     /// Asleep (sleep.rs): stays put this substep.
     pub asleep: bool,
+}
+
+/// `Hot` of every particle by sorted index, one array per field, so the three neighbour rows
+/// are contiguous runs of each and four consecutive candidates load as one vector per field
+/// (near4.rs: no transposition per group). Each array ends in `HOT_PAD` never-near entries, so
+/// the distance test can read four candidates from any index.
+#[derive(Debug, Default)]
+pub struct HotLanes {
+    pub x: Vec<f32>,
+    pub y: Vec<f32>,
+    pub radius: Vec<f32>,
+    pub reach: Vec<f32>,
 }
 
 /// Per-substep inputs of the grid build.
@@ -79,9 +90,7 @@ pub struct Grid {
     pub(crate) inv: Vec<u32>,
     /// Cell of each sorted index.
     pub(crate) skey: Vec<u32>,
-    /// By sorted index, then `HOT_PAD` never-near entries (so the distance test can read four
-    /// candidates from any index, near4.rs).
-    pub(crate) hot: Vec<Hot>,
+    pub(crate) hot: HotLanes,
     pub(crate) cold: Vec<Cold>,
     /// Temperature by sorted index (heat and interactor passes).
     pub(crate) temp: Vec<f32>,
@@ -164,7 +173,6 @@ fn permute<T: Copy + Send + Sync + Default>(
 
 /// Entries past the last particle in `Grid::hot`: NaN everywhere, so never within any cut.
 const HOT_PAD: usize = 3;
-const NEVER_NEAR: Hot = Hot { x: f32::NAN, y: f32::NAN, radius: f32::NAN, reach: f32::NAN };
 
 /// The largest contact radius (material radius + bias) of any particle that is not an
 /// interactor (those size themselves through their own list). On a substep without heat the
@@ -197,6 +205,13 @@ impl Grid {
     /// Particles in the grid.
     pub fn len(&self) -> usize {
         self.cold.len()
+    }
+
+    /// The `Hot` of sorted index `k`.
+    #[inline(always)]
+    pub fn hot(&self, k: usize) -> Hot {
+        let h = &self.hot;
+        Hot { x: h.x[k], y: h.y[k], radius: h.radius[k], reach: h.reach[k] }
     }
 
     /// The cell of sorted index `k` (`Cell::ranges` gives `k`'s candidates).
@@ -318,26 +333,37 @@ impl Grid {
 }
 
 /// The grid's arrays by sorted index: `hot`, `cold`, `skey` and `temp`.
-type SortedOut<'a> = (&'a mut Vec<Hot>, &'a mut Vec<Cold>, &'a mut Vec<u32>, &'a mut Vec<f32>);
+type SortedOut<'a> = (&'a mut HotLanes, &'a mut Vec<Cold>, &'a mut Vec<u32>, &'a mut Vec<f32>);
+
+/// One chunk of the sorted arrays: x, y, radius, reach, cold, cell, temperature.
+type SortedChunk<'c> = (
+    (&'c mut [f32], (&'c mut [f32], (&'c mut [f32], &'c mut [f32]))),
+    (&'c mut [Cold], (&'c mut [u32], &'c mut [f32])),
+);
 
 /// Fills the bodies in cell order: sorted index k from slot `perm[k]`.
 fn fill_sorted(par: Parallelism, perm: &[u32], by_slot: &[Body], out: SortedOut) {
     let (hot, cold, skey, temp) = out;
     let n = perm.len();
-    hot.resize(n + HOT_PAD, NEVER_NEAR);
-    // (After a shrink the tail still holds old particles.)
-    hot[n..].fill(NEVER_NEAR);
+    for lane in [&mut hot.x, &mut hot.y, &mut hot.radius, &mut hot.reach] {
+        lane.resize(n + HOT_PAD, f32::NAN);
+        // (After a shrink the tail still holds old particles.)
+        lane[n..].fill(f32::NAN);
+    }
     cold.resize(n, Cold::default());
     temp.resize(n, 0.0);
     skey.resize(n, 0);
-    let cells = (skey.as_mut_slice(), temp.as_mut_slice());
-    let out = (&mut hot[..n], (cold.as_mut_slice(), cells));
-    type Chunk<'c> = (&'c mut [Hot], (&'c mut [Cold], (&'c mut [u32], &'c mut [f32])));
-    for_chunks(par, out, |s, (hot, (cold, (skey, temp))): Chunk| {
-        let bodies = hot.iter_mut().zip(cold.iter_mut().zip(skey.iter_mut().zip(temp.iter_mut())));
-        for ((hot, (cold, (skey, temp))), &i) in bodies.zip(&perm[s..]) {
-            let b = by_slot[i as usize];
-            (*hot, *cold, *skey, *temp) = (b.hot, b.cold, b.key, b.temp);
+    let lanes = (&mut hot.x[..n], (&mut hot.y[..n], (&mut hot.radius[..n], &mut hot.reach[..n])));
+    let out = (lanes, (cold.as_mut_slice(), (skey.as_mut_slice(), temp.as_mut_slice())));
+    for_chunks(par, out, |s, ((x, (y, (radius, reach))), (cold, (skey, temp))): SortedChunk| {
+        // Every slice cut to the chunk's length: one bounds check on `k` covers them all.
+        let n = x.len();
+        let (perm, y, radius, reach) = (&perm[s..s + n], &mut y[..n], &mut radius[..n], &mut reach[..n]);
+        let (cold, skey, temp) = (&mut cold[..n], &mut skey[..n], &mut temp[..n]);
+        for k in 0..n {
+            let b = by_slot[perm[k] as usize];
+            (x[k], y[k], radius[k], reach[k]) = (b.hot.x, b.hot.y, b.hot.radius, b.hot.reach);
+            (cold[k], skey[k], temp[k]) = (b.cold, b.key, b.temp);
         }
     });
 }

@@ -10,7 +10,7 @@
 
 use super::config::Parallelism;
 use super::grid::{Cell, Grid, Hot};
-use super::near4::{Near4, PairGeometry, Probe};
+use super::near4::{Candidates, Near4, PairGeometry, Probe};
 use super::par::for_blocks;
 
 /// Particles per block: a thirty-second of them, so that each round has sixteen pairs of blocks
@@ -68,11 +68,11 @@ fn visit<K: PairKernel, const SYM: bool>(
 ) {
     // Four candidates per distance test (near4.rs); the grid pads `hot` with never-near
     // entries, so a group may run past `hi` and the mask drops what lies beyond.
+    let candidates = Candidates::new(&g.hot, K::BY_REACH);
     let mut j = lo;
     while j < hi {
-        let group = g.hot[j..j + 4].try_into().expect("four candidates");
         let valid = (1u32 << (hi - j).min(4)) - 1;
-        let near = Near4::test(probe, group, K::BY_REACH);
+        let near = Near4::test(probe, &candidates, j);
         let mut bits = near.bits & valid;
         if bits != 0 {
             let geo = near.geometry(K::NORMALS);
@@ -269,7 +269,7 @@ mod tests {
         const BY_REACH: bool = false;
         const NORMALS: bool = false;
         fn me(&self, k: usize) -> Hot {
-            self.0.hot[k]
+            self.0.hot(k)
         }
         fn hot<'m>(&self, me: &'m Hot) -> &'m Hot {
             me
@@ -296,7 +296,7 @@ mod tests {
 
     /// Every pair of the grid within the sum of radii, by brute force (per particle).
     fn brute_force(g: &Grid) -> Vec<u32> {
-        let hot = &g.hot[..g.len()];
+        let hot: Vec<Hot> = (0..g.len()).map(|k| g.hot(k)).collect();
         let near = |a: &Hot, b: &Hot| {
             let (dx, dy) = (a.x - b.x, a.y - b.y);
             dx * dx + dy * dy < (a.radius + b.radius) * (a.radius + b.radius)

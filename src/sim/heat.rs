@@ -78,7 +78,7 @@ impl<'g> PairKernel for Exchange<'g> {
     fn me(&self, k: usize) -> Me<'g> {
         let g = self.grid;
         Me {
-            hot: g.hot[k],
+            hot: g.hot(k),
             temp: g.temp[k],
             scale: self.scale[k],
             kappa: &self.kappa[g.cold[k].mat as usize],

@@ -80,11 +80,12 @@ impl Interactors {
     pub fn record(&mut self, p: &Particles, grid: &Grid, table: &MaterialTable, dt: f32) {
         for (index, acc) in &mut self.list {
             let k = grid.inv[p.handles.slot_of_index(*index)] as usize;
-            let hi = grid.hot[k];
+            let hi = grid.hot(k);
             let own = table.get(MaterialId(grid.cold[k].mat));
             let mut counts = [0u32; MAX_MATERIALS];
             for (a, b) in grid.neighbours(k) {
-                for ((h, c), &tj) in grid.hot[a..b].iter().zip(&grid.cold[a..b]).zip(&grid.temp[a..b]) {
+                for ((j, c), &tj) in (a..b).zip(&grid.cold[a..b]).zip(&grid.temp[a..b]) {
+                    let h = grid.hot(j);
                     let other = table.get(MaterialId(c.mat));
                     let d = Vec2::new(h.x - hi.x, h.y - hi.y).length();
                     if other.phase == Phase::Interactor || d >= hi.radius + h.radius {

@@ -19,8 +19,8 @@
 //! multiply-add (glam's `Vec4` is SSE2 on x86-64 and scalar elsewhere; IEEE square roots are
 //! correctly rounded in every form).
 
-use super::grid::Hot;
-use glam::{Mat4, Vec2, Vec4};
+use super::grid::{Hot, HotLanes};
+use glam::{Vec2, Vec4};
 
 /// Four candidates against one particle, a lane per candidate.
 #[derive(Clone, Copy)]
@@ -70,19 +70,35 @@ impl Probe {
     }
 }
 
+/// The candidates of the distance test: the lanes of `Grid::hot`, with the radius or the
+/// reach as each candidate's size, all cut to one length (one bounds check covers the three
+/// loads of a group).
+#[derive(Clone, Copy)]
+pub struct Candidates<'g> {
+    x: &'g [f32],
+    y: &'g [f32],
+    size: &'g [f32],
+}
+
+impl<'g> Candidates<'g> {
+    #[inline(always)]
+    pub fn new(hot: &'g HotLanes, by_reach: bool) -> Self {
+        let n = hot.x.len();
+        let size = if by_reach { &hot.reach } else { &hot.radius };
+        Candidates { x: &hot.x, y: &hot.y[..n], size: &size[..n] }
+    }
+}
+
 impl Near4 {
-    /// Tests the group `group` against `me` (radii, or reaches with `by_reach`, as `me` was
+    /// Tests the four candidates from index `j` against `me` (radii, or reaches, as both were
     /// made).
     #[inline(always)]
-    pub fn test(me: &Probe, group: &[Hot; 4], by_reach: bool) -> Self {
-        let [a, b, c, d] = group.map(|h| Vec4::new(h.x, h.y, h.radius, h.reach));
-        // Transposed: a vector per field across the four candidates.
-        let t = Mat4::from_cols(a, b, c, d).transpose();
-        let sizes = if by_reach { t.w_axis } else { t.z_axis };
-        let dx = me.x - t.x_axis;
-        let dy = me.y - t.y_axis;
+    pub fn test(me: &Probe, c: &Candidates, j: usize) -> Self {
+        let lanes = |a: &[f32]| Vec4::from_slice(&a[j..j + 4]);
+        let dx = me.x - lanes(c.x);
+        let dy = me.y - lanes(c.y);
         let d2 = dx * dx + dy * dy;
-        let cut = me.size + sizes;
+        let cut = me.size + lanes(c.size);
         Self { bits: d2.cmplt(cut * cut).bitmask(), dx, dy, d2, cut }
     }
 
@@ -120,6 +136,17 @@ mod tests {
     use super::*;
     use crate::field::testmaps::SplitMix64;
 
+    /// The lanes of four candidates, padded like the grid's.
+    fn lanes(group: &[Hot; 4]) -> HotLanes {
+        let lane = |f: fn(&Hot) -> f32| group.iter().map(f).chain([f32::NAN; 3]).collect();
+        HotLanes { x: lane(|h| h.x), y: lane(|h| h.y), radius: lane(|h| h.radius), reach: lane(|h| h.reach) }
+    }
+
+    /// `Near4::test` of `group` against `me`.
+    fn test(me: &Hot, group: &[Hot; 4], by_reach: bool) -> Near4 {
+        Near4::test(&Probe::new(me, by_reach), &Candidates::new(&lanes(group), by_reach), 0)
+    }
+
     /// The scalar forms the pair laws used before (the reference).
     fn scalar(me: &Hot, group: &[Hot; 4], by_reach: bool) -> (u32, [PairGeometry; 4]) {
         let mut bits = 0;
@@ -145,7 +172,7 @@ mod tests {
             let me = hot();
             let group = [hot(), hot(), hot(), hot()];
             for by_reach in [false, true] {
-                let test = Near4::test(&Probe::new(&me, by_reach), &group, by_reach);
+                let test = test(&me, &group, by_reach);
                 let (bits, want) = scalar(&me, &group, by_reach);
                 assert_eq!(test.bits, bits);
                 let geo = test.geometry(true);
@@ -166,7 +193,7 @@ mod tests {
         let me = Hot { x: 1.0, y: 1.0, radius: 2.0, reach: 3.0 };
         let pad = Hot { x: f32::NAN, y: f32::NAN, radius: f32::NAN, reach: f32::NAN };
         let group = [me, pad, me, pad];
-        assert_eq!(Near4::test(&Probe::new(&me, false), &group, false).bits, 0b0101);
-        assert_eq!(Near4::test(&Probe::new(&me, true), &group, true).bits, 0b0101);
+        assert_eq!(test(&me, &group, false).bits, 0b0101);
+        assert_eq!(test(&me, &group, true).bits, 0b0101);
     }
 }
