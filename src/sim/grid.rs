@@ -8,9 +8,9 @@
 //! cell-ordered copy of what they need (`Hot` for the distance test of every candidate, `Cold`
 //! for touching pairs), so the three neighbour rows of a particle are contiguous ranges. All of
 //! it is deterministic: a stable sort of integer keys (keys and body copies in parallel chunks,
-//! the counting itself serial in slot order). The serial counting runs beside the body copy,
-//! which is made in slot order and gathered into cell order after: on more than one thread the
-//! sort is off the critical path, and on one the copy streams the particle arrays in order.
+//! the counting itself serial in slot order). On more than one thread the serial counting runs
+//! beside the body copy, which is then made in slot order and gathered into cell order: the
+//! same grid, with the sort off the critical path.
 
 use super::config::Parallelism;
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable, Phase};
@@ -271,14 +271,24 @@ impl Grid {
         let (keys, by_slot) = (&self.keys, &mut self.by_slot);
         let (start, perm, inv) = (&mut self.start, &mut self.perm, &mut self.inv);
         let bodies = Bodies::new(p, input, keys);
-        // The serial counting sort runs beside a copy of the bodies in slot order (on one
-        // thread while the others copy; it then helps with the copy), which is gathered into
-        // cell order after. On one thread the same two passes run one after the other: the
-        // copy streams the particle arrays once, in order, so the gather reads one body per
-        // index instead of seven arrays.
-        join(input.par, || counting_sort(keys, cells, start, perm, inv), || bodies.copy(input.par, by_slot));
         let out = (&mut self.hot, &mut self.cold, &mut self.skey, &mut self.temp);
-        fill_sorted(input.par, perm, by_slot, out);
+        if matches!(input.par, Parallelism::Rayon { .. }) && rayon::current_num_threads() > 1 {
+            // The serial counting sort runs beside a copy of the bodies in slot order (on one
+            // thread while the others copy; it then helps with the copy), which is gathered
+            // into cell order after.
+            join(
+                input.par,
+                || counting_sort(keys, cells, start, perm, inv),
+                || bodies.copy(input.par, by_slot),
+            );
+            let by_slot = &*by_slot;
+            fill_sorted(input.par, perm, out, |i| by_slot[i]);
+        } else {
+            // On one thread the copy would only add a pass over memory: the bodies go straight
+            // into cell order. The same values either way.
+            counting_sort(keys, cells, start, perm, inv);
+            fill_sorted(input.par, perm, out, |i| bodies.at(i));
+        }
         if input.reorder {
             self.reorder(p, input.par);
         }
@@ -341,8 +351,8 @@ type SortedChunk<'c> = (
     (&'c mut [Cold], (&'c mut [u32], &'c mut [f32])),
 );
 
-/// Fills the bodies in cell order: sorted index k from slot `perm[k]`.
-fn fill_sorted(par: Parallelism, perm: &[u32], by_slot: &[Body], out: SortedOut) {
+/// Fills the bodies in cell order: sorted index k from slot `perm[k]`, whose body `body` gives.
+fn fill_sorted(par: Parallelism, perm: &[u32], out: SortedOut, body: impl Fn(usize) -> Body + Sync) {
     let (hot, cold, skey, temp) = out;
     let n = perm.len();
     for lane in [&mut hot.x, &mut hot.y, &mut hot.radius, &mut hot.reach] {
@@ -361,7 +371,7 @@ fn fill_sorted(par: Parallelism, perm: &[u32], by_slot: &[Body], out: SortedOut)
         let (perm, y, radius, reach) = (&perm[s..s + n], &mut y[..n], &mut radius[..n], &mut reach[..n]);
         let (cold, skey, temp) = (&mut cold[..n], &mut skey[..n], &mut temp[..n]);
         for k in 0..n {
-            let b = by_slot[perm[k] as usize];
+            let b = body(perm[k] as usize);
             (x[k], y[k], radius[k], reach[k]) = (b.hot.x, b.hot.y, b.hot.radius, b.hot.reach);
             (cold[k], skey[k], temp[k]) = (b.cold, b.key, b.temp);
         }
@@ -469,6 +479,13 @@ impl<'a> Bodies<'a> {
         }
     }
 
+    /// The body of slot `i`.
+    #[inline(always)]
+    fn at(&self, i: usize) -> Body {
+        let motion = (self.pos[i], self.vel[i], self.bias[i]);
+        self.body(motion, self.flags[i], self.material[i].0, self.temperature[i], self.keys[i])
+    }
+
     /// Every body in slot order into `out`.
     fn copy(&self, par: Parallelism, out: &mut Vec<Body>) {
         out.resize(self.keys.len(), Body::default());
@@ -515,10 +532,10 @@ mod tests {
         }
     }
 
-    /// The bodies are copied in slot order beside the sort (on its own thread, or after it on
-    /// one) and then gathered: every thread count must fill the same grid.
+    /// On more than one thread the bodies are copied in slot order beside the sort and then
+    /// gathered; on one they go straight into cell order. Both must fill the same grid.
     #[test]
-    fn the_grid_is_the_same_on_1_2_and_3_threads() {
+    fn the_copy_beside_the_sort_fills_the_same_grid_as_the_direct_copy() {
         let mut s = scenes::mixing(4000);
         s.world.spawn_interactor(glam::vec2(60.0, 40.0), 6.0).expect("room for the interactor");
         for _ in 0..20 {
