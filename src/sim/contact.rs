@@ -8,7 +8,7 @@
 //! from their sorted indices (unique, and the same at any thread count), never NaN.
 //!
 //! Each pair is computed once inside a block and both sides take their share (halfshell.rs:
-//! deterministic at any thread count); accelerations are summed in f64 (`ContactAcc`). Pairs of
+//! deterministic at any thread count); accelerations are summed in f64 (`ContactSums`). Pairs of
 //! two sleepers are skipped, and a touch fast enough wakes a sleeper (sleep.rs).
 
 use super::config::Parallelism;
@@ -18,25 +18,10 @@ use super::material::{MAX_MATERIALS, MaterialId, MaterialTable};
 use super::near4::PairGeometry;
 use glam::{DVec2, Vec2};
 
-#[derive(Clone, Copy, Debug, Default)]
-pub struct ContactOut {
-    /// Acceleration from contacts (px/s²).
-    pub accel: Vec2,
-    /// Largest geometric overlap with a neighbour (px).
-    pub ingress: f32,
-    /// Sum over neighbours of conductance x kernel weight.
-    pub conduct: f32,
-    /// Bit m set: touching a particle of material m.
-    pub mask: u32,
-    /// Touched by a particle moving faster than the wake speed relative to it (sleep.rs).
-    pub wake: bool,
-}
-
 pub struct ContactParams {
     pub stiffness: f32,
     pub damping: f32,
     pub viscosity: f32,
-    pub inv_dt2: f32,
     pub heat: bool,
     /// A reaction's two sides are present: record the materials each particle touches.
     pub touched: bool,
@@ -50,11 +35,10 @@ pub struct ContactParams {
 /// The contact stage's output, indexed by sorted index.
 #[derive(Default)]
 pub struct Contacts {
-    pub(crate) out: Vec<ContactOut>,
+    /// Each particle's sums, complete once both rounds of blocks have run (halfshell.rs).
+    pub(crate) sums: Vec<ContactSums>,
     /// `pairs[a][b]`: the force constants of material a against b.
     pairs: Vec<PairRow>,
-    /// The sums by sorted index while the blocks run.
-    acc: Vec<ContactAcc>,
 }
 
 /// Sixteen unit directions for coincident pairs.
@@ -192,25 +176,40 @@ fn pair<'g, const HEAT: bool, const SLEEP: bool>(
     Some(PairHit { force, ingress, conduct, share_me, share_other, other_mat, touching: true, wakes })
 }
 
-/// A particle's contact sums while its block is visited. Accelerations are summed in f64: the
-/// sum of a particle's few f32 pair terms is then exact (or nearly so), so it does not depend on
-/// the order the pairs come in. With f32 sums, the fixed scan direction of the rows made
-/// rounding residuals of mirrored particles systematically different, and a mirrored dam break
-/// drifted sideways.
+/// A particle's contact sums: what the integrate, heat and react stages read of its contacts.
+/// Accelerations are summed in f64: the sum of a particle's few f32 pair terms is then exact
+/// (or nearly so), so it does not depend on the order the pairs come in. With f32 sums, the
+/// fixed scan direction of the rows made rounding residuals of mirrored particles
+/// systematically different, and a mirrored dam break drifted sideways. The sums are read as
+/// they are (no pass turns them into another array after the blocks).
 #[derive(Clone, Copy, Debug, Default)]
-pub struct ContactAcc {
-    accel: DVec2,
-    ingress: f32,
-    conduct: f32,
-    mask: u32,
-    wake: bool,
+pub struct ContactSums {
+    /// Sum of the pair terms (px per substep², times dt² of the substep: `accel`).
+    push: DVec2,
+    /// Largest geometric overlap with a neighbour (px).
+    pub ingress: f32,
+    /// Sum over neighbours of conductance x kernel weight.
+    pub conduct: f32,
+    /// Bit m set: touching a particle of material m.
+    pub mask: u32,
+    /// Touched by a particle moving faster than the wake speed relative to it (sleep.rs).
+    pub wake: bool,
+}
+
+impl ContactSums {
+    /// Acceleration from contacts (px/s²), given 1 / dt² of the substep. Pinned particles'
+    /// sums are never read for it (integrate skips rigid materials).
+    #[inline(always)]
+    pub fn accel(&self, inv_dt2: f32) -> Vec2 {
+        self.push.as_vec2() * inv_dt2
+    }
 }
 
 /// Only what the scene needs is summed: the touched materials with `TOUCHED`, wake-ups with
 /// `SLEEP` (8 % off the contact stage of the one-liquid bench scenes, interleaved runs).
 #[inline(always)]
 fn add<const HEAT: bool, const TOUCHED: bool, const SLEEP: bool>(
-    o: &mut ContactAcc,
+    o: &mut ContactSums,
     hit: &PairHit,
     force: Vec2,
     other_mat: u8,
@@ -219,7 +218,7 @@ fn add<const HEAT: bool, const TOUCHED: bool, const SLEEP: bool>(
         o.conduct += hit.conduct;
     }
     if !HEAT || hit.touching {
-        o.accel += force.as_dvec2();
+        o.push += force.as_dvec2();
         o.ingress = deeper(o.ingress, hit.ingress);
         if TOUCHED {
             o.mask |= 1 << (other_mat as u32 % 32);
@@ -243,14 +242,14 @@ struct Kernel<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> {
     grid: &'g Grid,
     pairs: &'g [PairRow],
     law: Law,
-    inv_dt2: f32,
 }
 
 impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
     for Kernel<'g, HEAT, TOUCHED, SLEEP>
 {
-    type Acc = ContactAcc;
-    type Out = ContactOut;
+    type Acc = ContactSums;
+    /// The sums themselves are the output.
+    type Out = ();
     type Me = Me<'g>;
     type Hit = PairHit;
     const BY_REACH: bool = HEAT;
@@ -280,19 +279,19 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
     }
 
     #[inline(always)]
-    fn mine(&self, _: &Me<'g>, acc: &mut ContactAcc, hit: &PairHit) {
+    fn mine(&self, _: &Me<'g>, acc: &mut ContactSums, hit: &PairHit) {
         add::<HEAT, TOUCHED, SLEEP>(acc, hit, hit.force * hit.share_me, hit.other_mat);
     }
 
     #[inline(always)]
-    fn theirs(&self, me: &Me<'g>, acc: &mut ContactAcc, hit: &PairHit) {
+    fn theirs(&self, me: &Me<'g>, acc: &mut ContactSums, hit: &PairHit) {
         add::<HEAT, TOUCHED, SLEEP>(acc, hit, hit.force * -hit.share_other, me.cold.mat);
     }
 
     /// Only what the kernel sums (the others stay at their defaults).
     #[inline(always)]
-    fn merge(&self, acc: &mut ContactAcc, mine: ContactAcc) {
-        acc.accel += mine.accel;
+    fn merge(&self, acc: &mut ContactSums, mine: ContactSums) {
+        acc.push += mine.push;
         acc.ingress = deeper(acc.ingress, mine.ingress);
         if HEAT {
             acc.conduct += mine.conduct;
@@ -306,11 +305,7 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
     }
 
     #[inline(always)]
-    fn finish(&self, k: usize, a: &ContactAcc) -> ContactOut {
-        // Pinned particles feel no force (they still touch, heat and react).
-        let accel = if self.grid.cold[k].pinned { Vec2::ZERO } else { a.accel.as_vec2() * self.inv_dt2 };
-        ContactOut { accel, ingress: a.ingress, conduct: a.conduct, mask: a.mask, wake: a.wake }
-    }
+    fn finish(&self, _: usize, _: &ContactSums) {}
 }
 
 impl Contacts {
@@ -321,7 +316,7 @@ impl Contacts {
             visc: params.viscosity,
             wake_step2: params.wake_step2,
         };
-        let k = (grid, law, params.inv_dt2, params.par);
+        let k = (grid, law, params.par);
         match (params.heat, params.touched, params.sleepers) {
             (false, false, false) => self.run_kernel::<false, false, false>(k),
             (false, false, true) => self.run_kernel::<false, false, true>(k),
@@ -336,10 +331,11 @@ impl Contacts {
 
     fn run_kernel<const HEAT: bool, const TOUCHED: bool, const SLEEP: bool>(
         &mut self,
-        (grid, law, inv_dt2, par): (&Grid, Law, f32, Parallelism),
+        (grid, law, par): (&Grid, Law, Parallelism),
     ) {
-        let kernel = Kernel::<HEAT, TOUCHED, SLEEP> { grid, pairs: &self.pairs, law, inv_dt2 };
-        halfshell::run(grid, par, &kernel, &mut self.acc, &mut self.out);
+        let kernel = Kernel::<HEAT, TOUCHED, SLEEP> { grid, pairs: &self.pairs, law };
+        // The sums are the output (`Out` is empty: a vector of nothing allocates nothing).
+        halfshell::run(grid, par, &kernel, &mut self.sums, &mut Vec::new());
     }
 
     fn fill_pairs(&mut self, t: &MaterialTable, p: &ContactParams) {

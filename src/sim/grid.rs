@@ -41,7 +41,6 @@ pub struct Cold {
     /// Geometric radius (material radius; an interactor's own radius).
     pub core: f32,
     pub mat: u8,
-    pub pinned: bool,
     /// Asleep (sleep.rs): stays put this substep.
     pub asleep: bool,
 }
@@ -473,7 +472,7 @@ impl<'a> Bodies<'a> {
         let asleep = sleep::asleep(flags, self.sleep_after);
         Body {
             hot: Hot { x: pos.x, y: pos.y, radius: m.radius + bias, reach },
-            cold: Cold { vel, core, mat, pinned: m.rigid, asleep },
+            cold: Cold { vel, core, mat, asleep },
             temp,
             key,
         }

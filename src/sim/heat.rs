@@ -8,7 +8,7 @@
 //! deliberately non-conservative term (steam condensing in air).
 
 use super::config::Parallelism;
-use super::contact::ContactOut;
+use super::contact::ContactSums;
 use super::grid::{Grid, Hot};
 use super::halfshell::{self, PairKernel};
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable};
@@ -138,7 +138,7 @@ impl Heat {
     pub fn run(
         &mut self,
         grid: &Grid,
-        contacts: &[ContactOut],
+        contacts: &[ContactSums],
         table: &MaterialTable,
         p: &mut Particles,
         hp: &HeatParams,

@@ -12,7 +12,7 @@
 //! "Maintaining the incompressibility of liquid").
 
 use super::config::{Parallelism, SimConfig};
-use super::contact::ContactOut;
+use super::contact::ContactSums;
 use super::material::{MAX_MATERIALS, MaterialTable};
 use super::par::for_chunks;
 use super::sleep;
@@ -136,7 +136,7 @@ struct MatStep {
 pub fn run(
     p: &mut Particles,
     inv: &[u32],
-    contacts: &[ContactOut],
+    contacts: &[ContactSums],
     table: &MaterialTable,
     ip: &IntegrateParams,
 ) {
@@ -144,6 +144,8 @@ pub fn run(
     let ratio = dt / dt_prev;
     let accel_factor = dt * (dt + dt_prev) * 0.5;
     let inv_dt = 1.0 / dt;
+    // The contact sums are per substep² (contact.rs); the same 1 / dt² as ever.
+    let inv_dt2 = 1.0 / (dt * dt);
     let mut consts = [MatStep::default(); MAX_MATERIALS];
     for (id, m) in table.iter() {
         consts[id.index()] = MatStep {
@@ -187,7 +189,7 @@ pub fn run(
             }
             let x = pos[k];
             let free = vel[k] * m.carry + m.fall;
-            let disp = clamp_len(free + c.accel * accel_factor, m.max_step);
+            let disp = clamp_len(free + c.accel(inv_dt2) * accel_factor, m.max_step);
             let v = if clear_of_walls(field, tiles, x + disp, m.radius) {
                 // No wall within reach: the velocity is the displacement as computed
                 // (re-deriving it from two rounded positions would bring back the

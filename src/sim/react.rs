@@ -8,7 +8,7 @@
 
 use super::blast::{Blast, apply_blasts};
 use super::config::Parallelism;
-use super::contact::ContactOut;
+use super::contact::ContactSums;
 use super::material::{MaterialId, MaterialTable};
 use super::par::for_chunks;
 use super::sleep;
@@ -80,7 +80,7 @@ impl React {
         &mut self,
         p: &mut Particles,
         inv: &[u32],
-        contacts: &[ContactOut],
+        contacts: &[ContactSums],
         table: &MaterialTable,
         rp: &ReactParams,
         out: &mut ReactOutput,

@@ -147,7 +147,6 @@ impl ParticleWorld {
             stiffness: c.stiffness,
             damping: c.pair_damping,
             viscosity: c.pair_viscosity,
-            inv_dt2: 1.0 / (dt * dt),
             heat,
             touched,
             sleepers: self.sleepers > 0,
@@ -162,7 +161,7 @@ impl ParticleWorld {
 
     fn heat_pass(&mut self, dt: f32) {
         let hp = HeatParams { dt, ambient: self.config.ambient_temperature, par: self.config.parallelism };
-        self.heat.run(&self.grid, &self.contacts.out, &self.table, &mut self.particles, &hp);
+        self.heat.run(&self.grid, &self.contacts.sums, &self.table, &mut self.particles, &hp);
     }
 
     fn integrate_pass(&mut self, dt: f32) {
@@ -174,14 +173,14 @@ impl ParticleWorld {
             tiles: &self.tiles,
             par: self.config.parallelism,
         };
-        integrate::run(&mut self.particles, &self.grid.inv, &self.contacts.out, &self.table, &ip);
+        integrate::run(&mut self.particles, &self.grid.inv, &self.contacts.sums, &self.table, &ip);
     }
 
     fn react_pass(&mut self, rp: &ReactParams) {
         self.react.run(
             &mut self.particles,
             &self.grid.inv,
-            &self.contacts.out,
+            &self.contacts.sums,
             &self.table,
             rp,
             &mut self.react_out,
