@@ -12,7 +12,7 @@
 //! two sleepers are skipped, and a touch fast enough wakes a sleeper (sleep.rs).
 
 use super::config::Parallelism;
-use super::grid::{Cold, Grid, Hot};
+use super::grid::{Cold, Grid, Hot, HotView};
 use super::halfshell::{self, PairKernel};
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable};
 use super::near4::PairGeometry;
@@ -256,9 +256,9 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
     const NORMALS: bool = true;
 
     #[inline(always)]
-    fn me(&self, k: usize) -> Me<'g> {
+    fn me(&self, hot: &HotView, k: usize) -> Me<'g> {
         let cold = self.grid.cold[k];
-        Me { index: k as u32, hot: self.grid.hot(k), cold, row: &self.pairs[cold.mat as usize] }
+        Me { index: k as u32, hot: hot.get(k), cold, row: &self.pairs[cold.mat as usize] }
     }
 
     #[inline(always)]

@@ -57,6 +57,33 @@ pub struct HotLanes {
     pub reach: Vec<f32>,
 }
 
+impl HotLanes {
+    /// The four lanes cut to one length (checked once here): an index checked against one of
+    /// them is then known to be inside all four.
+    #[inline(always)]
+    pub fn view(&self) -> HotView<'_> {
+        let n = self.x.len();
+        HotView { x: &self.x, y: &self.y[..n], radius: &self.radius[..n], reach: &self.reach[..n] }
+    }
+}
+
+/// `HotLanes` as the pair loops read them (`HotLanes::view`).
+#[derive(Clone, Copy)]
+pub struct HotView<'g> {
+    pub x: &'g [f32],
+    pub y: &'g [f32],
+    pub radius: &'g [f32],
+    pub reach: &'g [f32],
+}
+
+impl HotView<'_> {
+    /// The `Hot` of sorted index `k`.
+    #[inline(always)]
+    pub fn get(&self, k: usize) -> Hot {
+        Hot { x: self.x[k], y: self.y[k], radius: self.radius[k], reach: self.reach[k] }
+    }
+}
+
 /// Per-substep inputs of the grid build.
 pub struct GridInput<'a> {
     pub table: &'a MaterialTable,
@@ -207,10 +234,8 @@ impl Grid {
     }
 
     /// The `Hot` of sorted index `k`.
-    #[inline(always)]
     pub fn hot(&self, k: usize) -> Hot {
-        let h = &self.hot;
-        Hot { x: h.x[k], y: h.y[k], radius: h.radius[k], reach: h.reach[k] }
+        self.hot.view().get(k)
     }
 
     /// The cell of sorted index `k` (`Cell::ranges` gives `k`'s candidates).
@@ -235,15 +260,22 @@ impl Grid {
     }
 
     /// Where cell `key` ends, and its three rows of three cells: no clamping and no division,
-    /// because the cells of particles lie inside a ring of cells that stay empty (`build`). The
-    /// starts of all nine cells come from one slice (one bounds check for the slice, and
-    /// register compares for the entries).
+    /// because the cells of particles lie inside a ring of cells that stay empty (`build`).
     #[inline(always)]
     fn cell_rows(&self, key: usize) -> (usize, [(usize, usize); 3]) {
         let gw = self.gw;
-        let starts = &self.start[key - gw - 1..key + gw + 3];
-        let row = |first: usize| (starts[first] as usize, starts[first + 3] as usize);
-        (starts[gw + 2] as usize, [row(0), row(gw), row(2 * gw)])
+        // The nine cells run from key - gw - 1 to key + gw + 1, and the last one ends at
+        // key + gw + 2; the ring puts every particle's key in [gw + 1, cells - gw - 2], and
+        // `start` has cells + 1 entries.
+        debug_assert!(key > gw && key + gw + 2 < self.start.len());
+        let start = |c: usize| {
+            // SAFETY: `c` lies in key - gw - 1 ..= key + gw + 2, inside `start` for every key
+            // of the ring's interior (above; `build` makes every key such a key, and a test
+            // checks it).
+            unsafe { *self.start.get_unchecked(c) as usize }
+        };
+        let row = |first: usize| (start(first), start(first + 3));
+        (start(key + 1), [row(key - gw - 1), row(key - 1), row(key + gw - 1)])
     }
 
     /// Sorts `p` by cell; with `reorder`, moves the particle arrays into cell order.

@@ -9,8 +9,8 @@
 //! bits.
 
 use super::config::Parallelism;
-use super::grid::{Cell, Grid, Hot};
-use super::near4::{Candidates, Near4, PairGeometry, Probe};
+use super::grid::{Cell, Grid, Hot, HotView};
+use super::near4::{Near4, PairGeometry, Probe};
 use super::par::for_blocks;
 
 /// Particles per block: a thirty-second of them, so that each round has sixteen pairs of blocks
@@ -35,7 +35,8 @@ pub trait PairKernel: Sync {
     const BY_REACH: bool;
     /// The pair law needs the pair's unit direction (else its distance only).
     const NORMALS: bool;
-    fn me(&self, k: usize) -> Self::Me;
+    /// Sorted index `k` as the kernel sees it (`hot`: the grid's lanes, cut once per block).
+    fn me(&self, hot: &HotView, k: usize) -> Self::Me;
     /// What the distance test reads of `me`.
     fn hot<'m>(&self, me: &'m Self::Me) -> &'m Hot;
     /// `me` needs no pairs when no awake particle is near (a sleeper, for the contact stage:
@@ -59,7 +60,7 @@ pub trait PairKernel: Sync {
 #[inline(always)]
 fn visit<K: PairKernel, const SYM: bool>(
     kernel: &K,
-    g: &Grid,
+    hot: &HotView,
     (me, probe): (&K::Me, &Probe),
     (lo, hi): (usize, usize),
     mine: &mut K::Acc,
@@ -68,11 +69,10 @@ fn visit<K: PairKernel, const SYM: bool>(
 ) {
     // Four candidates per distance test (near4.rs); the grid pads `hot` with never-near
     // entries, so a group may run past `hi` and the mask drops what lies beyond.
-    let candidates = Candidates::new(&g.hot, K::BY_REACH);
     let mut j = lo;
     while j < hi {
         let valid = (1u32 << (hi - j).min(4)) - 1;
-        let near = Near4::test(probe, &candidates, j);
+        let near = Near4::test(probe, hot, j, K::BY_REACH);
         let mut bits = near.bits & valid;
         if bits != 0 {
             let geo = near.geometry(K::NORMALS);
@@ -176,6 +176,7 @@ fn visit_block_in<K: PairKernel>(kernel: &K, g: &Grid, s: usize, block: usize, s
     // Pairs with the block before are that block's; pairs past the next block are visited
     // from both sides.
     let (before, past) = (s.saturating_sub(block), s + sums.len());
+    let hot = g.hot.view();
     // Cell by cell: a cell's rows are looked up once for all its particles.
     let mut k = s;
     while k < e {
@@ -189,11 +190,11 @@ fn visit_block_in<K: PairKernel>(kernel: &K, g: &Grid, s: usize, block: usize, s
         let bounds = (before, past);
         if up.0 >= before && own.0 >= before && own.1 <= past && down.1 <= past {
             for k in k..end {
-                visit_particle::<K, true>(kernel, g, &cell, k, (s, bounds), sums);
+                visit_particle::<K, true>(kernel, &hot, &cell, k, (s, bounds), sums);
             }
         } else {
             for k in k..end {
-                visit_particle::<K, false>(kernel, g, &cell, k, (s, bounds), sums);
+                visit_particle::<K, false>(kernel, &hot, &cell, k, (s, bounds), sums);
             }
         }
         k = end;
@@ -205,13 +206,13 @@ fn visit_block_in<K: PairKernel>(kernel: &K, g: &Grid, s: usize, block: usize, s
 #[inline(always)]
 fn visit_particle<K: PairKernel, const INSIDE: bool>(
     kernel: &K,
-    g: &Grid,
+    hot: &HotView,
     cell: &Cell,
     k: usize,
     (s, (before, past)): (usize, (usize, usize)),
     sums: &mut [K::Acc],
 ) {
-    let me = kernel.me(k);
+    let me = kernel.me(hot, k);
     if cell.dormant && kernel.rests(&me) {
         // Nothing awake within reach: no particle paired with `k` either.
         return;
@@ -220,16 +221,16 @@ fn visit_particle<K: PairKernel, const INSIDE: bool>(
     let [up, left, right, down] = cell.ranges(k);
     let mut mine = K::Acc::default();
     if INSIDE {
-        visit::<K, true>(kernel, g, me, right, &mut mine, sums, s);
-        visit::<K, true>(kernel, g, me, down, &mut mine, sums, s);
+        visit::<K, true>(kernel, hot, me, right, &mut mine, sums, s);
+        visit::<K, true>(kernel, hot, me, down, &mut mine, sums, s);
     } else {
         // Lower indices of this block were paired with `k` when they were `me`.
-        visit::<K, false>(kernel, g, me, (up.0, up.1.min(before)), &mut mine, sums, s);
-        visit::<K, false>(kernel, g, me, (left.0, left.1.min(before)), &mut mine, sums, s);
-        visit::<K, true>(kernel, g, me, (right.0, right.1.min(past)), &mut mine, sums, s);
-        visit::<K, false>(kernel, g, me, (right.0.max(past), right.1), &mut mine, sums, s);
-        visit::<K, true>(kernel, g, me, (down.0, down.1.min(past)), &mut mine, sums, s);
-        visit::<K, false>(kernel, g, me, (down.0.max(past), down.1), &mut mine, sums, s);
+        visit::<K, false>(kernel, hot, me, (up.0, up.1.min(before)), &mut mine, sums, s);
+        visit::<K, false>(kernel, hot, me, (left.0, left.1.min(before)), &mut mine, sums, s);
+        visit::<K, true>(kernel, hot, me, (right.0, right.1.min(past)), &mut mine, sums, s);
+        visit::<K, false>(kernel, hot, me, (right.0.max(past), right.1), &mut mine, sums, s);
+        visit::<K, true>(kernel, hot, me, (down.0, down.1.min(past)), &mut mine, sums, s);
+        visit::<K, false>(kernel, hot, me, (down.0.max(past), down.1), &mut mine, sums, s);
     }
     kernel.merge(&mut sums[k - s], mine);
 }
@@ -259,17 +260,17 @@ mod tests {
     }
 
     /// Counts each particle's pairs: every pair must reach both its sides exactly once.
-    struct Count<'g>(&'g Grid);
+    struct Count;
 
-    impl PairKernel for Count<'_> {
+    impl PairKernel for Count {
         type Acc = u32;
         type Out = u32;
         type Me = Hot;
         type Hit = ();
         const BY_REACH: bool = false;
         const NORMALS: bool = false;
-        fn me(&self, k: usize) -> Hot {
-            self.0.hot(k)
+        fn me(&self, hot: &HotView, k: usize) -> Hot {
+            hot.get(k)
         }
         fn hot<'m>(&self, me: &'m Hot) -> &'m Hot {
             me
@@ -326,7 +327,7 @@ mod tests {
                 assert!(pairs > 3 * g.len() as u64, "a packed scene: {pairs} pair sides");
                 for par in [Parallelism::Serial, Parallelism::Rayon { chunk: 1024 }] {
                     let (mut acc, mut out) = (Vec::new(), Vec::new());
-                    run(g, par, &Count(g), &mut acc, &mut out);
+                    run(g, par, &Count, &mut acc, &mut out);
                     assert_eq!(out, want, "{layers}x{width}, substep {substep}, {par:?}");
                 }
             }

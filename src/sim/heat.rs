@@ -9,7 +9,7 @@
 
 use super::config::Parallelism;
 use super::contact::ContactSums;
-use super::grid::{Grid, Hot};
+use super::grid::{Grid, Hot, HotView};
 use super::halfshell::{self, PairKernel};
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable};
 use super::near4::PairGeometry;
@@ -75,10 +75,10 @@ impl<'g> PairKernel for Exchange<'g> {
     const NORMALS: bool = false;
 
     #[inline(always)]
-    fn me(&self, k: usize) -> Me<'g> {
+    fn me(&self, hot: &HotView, k: usize) -> Me<'g> {
         let g = self.grid;
         Me {
-            hot: g.hot(k),
+            hot: hot.get(k),
             temp: g.temp[k],
             scale: self.scale[k],
             kappa: &self.kappa[g.cold[k].mat as usize],

@@ -19,7 +19,9 @@
 //! multiply-add (glam's `Vec4` is SSE2 on x86-64 and scalar elsewhere; IEEE square roots are
 //! correctly rounded in every form).
 
-use super::grid::{Hot, HotLanes};
+#[cfg(test)]
+use super::grid::HotLanes;
+use super::grid::{Hot, HotView};
 use glam::{Vec2, Vec4};
 
 /// Four candidates against one particle, a lane per candidate.
@@ -70,35 +72,16 @@ impl Probe {
     }
 }
 
-/// The candidates of the distance test: the lanes of `Grid::hot`, with the radius or the
-/// reach as each candidate's size, all cut to one length (one bounds check covers the three
-/// loads of a group).
-#[derive(Clone, Copy)]
-pub struct Candidates<'g> {
-    x: &'g [f32],
-    y: &'g [f32],
-    size: &'g [f32],
-}
-
-impl<'g> Candidates<'g> {
-    #[inline(always)]
-    pub fn new(hot: &'g HotLanes, by_reach: bool) -> Self {
-        let n = hot.x.len();
-        let size = if by_reach { &hot.reach } else { &hot.radius };
-        Candidates { x: &hot.x, y: &hot.y[..n], size: &size[..n] }
-    }
-}
-
 impl Near4 {
-    /// Tests the four candidates from index `j` against `me` (radii, or reaches, as both were
-    /// made).
+    /// Tests the four candidates from index `j` against `me` (radii, or reaches with
+    /// `by_reach`, as `me` was made).
     #[inline(always)]
-    pub fn test(me: &Probe, c: &Candidates, j: usize) -> Self {
+    pub fn test(me: &Probe, c: &HotView, j: usize, by_reach: bool) -> Self {
         let lanes = |a: &[f32]| Vec4::from_slice(&a[j..j + 4]);
         let dx = me.x - lanes(c.x);
         let dy = me.y - lanes(c.y);
         let d2 = dx * dx + dy * dy;
-        let cut = me.size + lanes(c.size);
+        let cut = me.size + lanes(if by_reach { c.reach } else { c.radius });
         Self { bits: d2.cmplt(cut * cut).bitmask(), dx, dy, d2, cut }
     }
 
@@ -144,7 +127,7 @@ mod tests {
 
     /// `Near4::test` of `group` against `me`.
     fn test(me: &Hot, group: &[Hot; 4], by_reach: bool) -> Near4 {
-        Near4::test(&Probe::new(me, by_reach), &Candidates::new(&lanes(group), by_reach), 0)
+        Near4::test(&Probe::new(me, by_reach), &lanes(group).view(), 0, by_reach)
     }
 
     /// The scalar forms the pair laws used before (the reference).
