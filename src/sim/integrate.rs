@@ -78,17 +78,18 @@ impl WallHits {
 /// near walls, from the pixel itself. The same answer as the pixel alone (a clear tile is clear
 /// at every pixel).
 #[inline]
-fn clear_of_walls(field: &SignedField, tiles: &Tiles, x: Vec2, radius: f32) -> bool {
-    if !(x.x >= 0.0 && x.y >= 0.0) {
+fn clear_of_walls(field: &SignedField, tiles: &Tiles, size: Vec2, x: Vec2, radius: f32) -> bool {
+    // Inside the map (`size`: its width and height as floats; NaN fails too).
+    if !(x.x >= 0.0 && x.y >= 0.0 && x.x < size.x && x.y < size.y) {
         return false;
     }
     // Truncation is the floor for non-negative x (and a cast, where `floor` is a libm call on
-    // baseline x86-64); `as` saturates, so huge values land outside the map below.
-    let (px, py) = (x.x as u32, x.y as u32);
+    // baseline x86-64).
+    // SAFETY: 0 <= x < size (checked above), far below 2^32, so both truncations fit a u32
+    // (`as` adds saturation code to each).
+    let (px, py) = unsafe { (x.x.to_int_unchecked::<u32>(), x.y.to_int_unchecked::<u32>()) };
     let margin = radius + 1.5;
-    px < field.width()
-        && py < field.height()
-        && (tiles.clear(px, py, margin) || field.distance_at(px, py) < -margin)
+    tiles.clear(px, py, margin) || field.distance_at(px, py) < -margin
 }
 
 /// Moves `x` out of the walls (a position `clear_of_walls` did not clear); returns the new
@@ -161,6 +162,7 @@ pub fn run(
     let (expand, contract) = ((cfg.bias_expand * dt).min(1.0), (cfg.bias_contract * dt).min(1.0));
     let (mats, sleep_after, bias_gain) = (&p.material, cfg.sleep_after, cfg.bias_gain);
     let (field, tiles) = (ip.field, ip.tiles);
+    let size = Vec2::new(field.width() as f32, field.height() as f32);
     let data = (
         p.pos.as_mut_slice(),
         (p.vel.as_mut_slice(), (p.bias.as_mut_slice(), (p.impact.as_mut_slice(), p.flags.as_mut_slice()))),
@@ -190,7 +192,7 @@ pub fn run(
             let x = pos[k];
             let free = vel[k] * m.carry + m.fall;
             let disp = clamp_len(free + c.accel(inv_dt2) * accel_factor, m.max_step);
-            let v = if clear_of_walls(field, tiles, x + disp, m.radius) {
+            let v = if clear_of_walls(field, tiles, size, x + disp, m.radius) {
                 // No wall within reach: the velocity is the displacement as computed
                 // (re-deriving it from two rounded positions would bring back the
                 // cancellation error).
