@@ -291,11 +291,8 @@ impl Grid {
         let (xmax, ymax) = ((gw - 3) as f32, (gh - 3) as f32);
         for_chunks(input.par, self.keys.as_mut_slice(), |s, out: &mut [u32]| {
             for (o, q) in out.iter_mut().zip(&pos[s..]) {
-                // Clamped onto the grid as floats, then truncated (the same cells as truncating
-                // first, in fewer instructions); NaN passes the clamp and casts to 0.
-                let cx = (q.x * inv_cell).clamp(0.0, xmax) as u32 + 1;
-                let cy = (q.y * inv_cell).clamp(0.0, ymax) as u32 + 1;
-                *o = cy * gw as u32 + cx;
+                let (cx, cy) = (onto_grid(q.x * inv_cell, xmax), onto_grid(q.y * inv_cell, ymax));
+                *o = (cy + 1) * gw as u32 + cx + 1;
             }
         });
         let cells = self.gw * self.gh;
@@ -318,7 +315,7 @@ impl Grid {
             // On one thread the copy would only add a pass over memory: the bodies go straight
             // into cell order. The same values either way.
             counting_sort(keys, cells, start, perm, inv);
-            fill_sorted(input.par, perm, out, |i| bodies.at(i));
+            fill_sorted(input.par, perm, out, move |i| bodies.at(i));
         }
         if input.reorder {
             self.reorder(p, input.par);
@@ -373,6 +370,17 @@ impl Grid {
     }
 }
 
+/// A coordinate in cells, clamped onto `0..=max` and truncated: clamped as floats first (the
+/// same cell as truncating first, in fewer instructions), a NaN to 0 (it fails the first
+/// comparison), and then truncated with no saturation code, as it is in range.
+#[inline(always)]
+fn onto_grid(c: f32, max: f32) -> u32 {
+    let c = if c > 0.0 { c } else { 0.0 };
+    let c = if c < max { c } else { max };
+    // SAFETY: 0 <= c <= max, a cell count far below 2^32.
+    unsafe { c.to_int_unchecked::<u32>() }
+}
+
 /// The grid's arrays by sorted index: `hot`, `cold`, `skey` and `temp`.
 type SortedOut<'a> = (&'a mut HotLanes, &'a mut Vec<Cold>, &'a mut Vec<u32>, &'a mut Vec<f32>);
 
@@ -383,7 +391,7 @@ type SortedChunk<'c> = (
 );
 
 /// Fills the bodies in cell order: sorted index k from slot `perm[k]`, whose body `body` gives.
-fn fill_sorted(par: Parallelism, perm: &[u32], out: SortedOut, body: impl Fn(usize) -> Body + Sync) {
+fn fill_sorted(par: Parallelism, perm: &[u32], out: SortedOut, body: impl Fn(usize) -> Body + Sync + Copy) {
     let (hot, cold, skey, temp) = out;
     let n = perm.len();
     for lane in [&mut hot.x, &mut hot.y, &mut hot.radius, &mut hot.reach] {
@@ -401,8 +409,11 @@ fn fill_sorted(par: Parallelism, perm: &[u32], out: SortedOut, body: impl Fn(usi
         let n = x.len();
         let (perm, y, radius, reach) = (&perm[s..s + n], &mut y[..n], &mut radius[..n], &mut reach[..n]);
         let (cold, skey, temp) = (&mut cold[..n], &mut skey[..n], &mut temp[..n]);
+        // A copy of `body` of the chunk's own: what it captures can stay in registers (through
+        // the shared closure, every slice's pointer and length were reloaded per particle).
+        let gather = body;
         for k in 0..n {
-            let b = body(perm[k] as usize);
+            let b = gather(perm[k] as usize);
             (x[k], y[k], radius[k], reach[k]) = (b.hot.x, b.hot.y, b.hot.radius, b.hot.reach);
             (cold[k], skey[k], temp[k]) = (b.cold, b.key, b.temp);
         }
@@ -439,6 +450,7 @@ fn counting_sort(keys: &[u32], cells: usize, start: &mut Vec<u32>, perm: &mut Ve
 }
 
 /// What the contact stages read of each particle, computed by slot.
+#[derive(Clone, Copy)]
 struct Bodies<'a> {
     mats: [MatBody; MAX_MATERIALS],
     pos: &'a [Vec2],
