@@ -184,7 +184,8 @@ fn pair<'g, const HEAT: bool, const SLEEP: bool>(
 /// they are (no pass turns them into another array after the blocks).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ContactSums {
-    /// Sum of the pair terms (px per substep², times dt² of the substep: `accel`).
+    /// Sum of the pair terms: the acceleration from contacts times dt² of the substep (`accel`
+    /// divides it out).
     push: DVec2,
     /// Largest geometric overlap with a neighbour (px).
     pub ingress: f32,
