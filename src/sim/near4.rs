@@ -10,7 +10,7 @@
 //!
 //! The distance and the unit direction of a near pair were a square root and two divisions per
 //! pair, each waiting on the one before; one vector square root and two vector divisions give
-//! them for the whole group (`Near4::geometry`). The one particle's side of the test is splat
+//! them for the whole group (`Near4::geometry`). The particle's side of the test is splat
 //! once per particle (`Probe`), and the group's cuts go with its geometry, so the pair laws
 //! never read the candidate's `Hot` again.
 //!
@@ -19,8 +19,6 @@
 //! multiply-add (glam's `Vec4` is SSE2 on x86-64 and scalar elsewhere; IEEE square roots are
 //! correctly rounded in every form).
 
-#[cfg(test)]
-use super::grid::HotLanes;
 use super::grid::{Hot, HotView};
 use glam::{Vec2, Vec4};
 
@@ -118,6 +116,7 @@ impl Geometry {
 mod tests {
     use super::*;
     use crate::field::testmaps::SplitMix64;
+    use crate::sim::grid::HotLanes;
 
     /// The lanes of four candidates, padded like the grid's.
     fn lanes(group: &[Hot; 4]) -> HotLanes {
