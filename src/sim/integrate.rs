@@ -145,7 +145,7 @@ pub fn run(
     let ratio = dt / dt_prev;
     let accel_factor = dt * (dt + dt_prev) * 0.5;
     let inv_dt = 1.0 / dt;
-    // The contact sums are per substep² (contact.rs); the same 1 / dt² as ever.
+    // The contact sums hold the acceleration times dt² of the substep (contact.rs).
     let inv_dt2 = 1.0 / (dt * dt);
     let mut consts = [MatStep::default(); MAX_MATERIALS];
     for (id, m) in table.iter() {
