@@ -8,6 +8,7 @@
 
 use super::signed::SignedField;
 use super::wallmap::Rect;
+use glam::Vec4;
 
 /// Tile side in pixels.
 pub const TILE: u32 = 16;
@@ -56,9 +57,60 @@ impl Tiles {
     /// `margin` from the walls (free, with signed distance below `-margin`).
     #[inline]
     pub fn clear(&self, x: u32, y: u32, margin: f32) -> bool {
-        let (tx, ty) = (x / TILE, y / TILE);
-        tx < self.tw && ty < self.th && self.max[(ty * self.tw + tx) as usize] < -margin
+        self.largest(x, y) < -margin
     }
+
+    /// `clear` of the pixels under four positions inside the map (`x`, `y`: their coordinates
+    /// in pixels, `0 <= x < width`): true when all four are. The tile indices come from vector
+    /// operations: truncating `x / TILE` is the tile column (`x >= 0`; dividing by a power of
+    /// two is exact), and the index `row * columns + column` is an exact integer in f32 for any
+    /// map under 2^24 tiles.
+    #[inline]
+    pub fn clear4(&self, x: Vec4, y: Vec4, margin: f32) -> bool {
+        let per_tile = Vec4::splat(1.0 / TILE as f32);
+        let (tx, ty) = (trunc4(x * per_tile), trunc4(y * per_tile));
+        let index = ints4(ty * Vec4::splat(self.tw as f32) + tx);
+        let largest = index.map(|i| self.max.get(i as usize).copied().unwrap_or(f32::INFINITY));
+        Vec4::from_array(largest).cmplt(Vec4::splat(-margin)).all()
+    }
+
+    /// The largest signed distance in the tile of pixel (x, y); infinite outside the map.
+    #[inline(always)]
+    fn largest(&self, x: u32, y: u32) -> f32 {
+        let (tx, ty) = (x / TILE, y / TILE);
+        if tx < self.tw && ty < self.th { self.max[(ty * self.tw + tx) as usize] } else { f32::INFINITY }
+    }
+}
+
+/// The four lanes truncated toward zero, as floats again (`0 <= v < 2^24`: exact).
+#[inline(always)]
+fn trunc4(v: Vec4) -> Vec4 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::_mm_cvtepi32_ps;
+        // SAFETY: SSE2 is part of every x86-64 CPU (the baseline target).
+        unsafe { _mm_cvtepi32_ps(cvtt4(v)) }.into()
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    v.trunc()
+}
+
+/// The four lanes, whole numbers in `0..2^24`, as integers.
+#[inline(always)]
+fn ints4(v: Vec4) -> [u32; 4] {
+    #[cfg(target_arch = "x86_64")]
+    return bytemuck::cast(cvtt4(v));
+    #[cfg(not(target_arch = "x86_64"))]
+    return v.to_array().map(|x| x as u32);
+}
+
+/// One truncating conversion of four lanes (a lane out of the i32 range gives i32::MIN, never
+/// undefined behaviour).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn cvtt4(v: Vec4) -> std::arch::x86_64::__m128i {
+    // SAFETY: SSE2 is part of every x86-64 CPU (the baseline target).
+    unsafe { std::arch::x86_64::_mm_cvttps_epi32(v.into()) }
 }
 
 #[cfg(test)]
@@ -86,6 +138,21 @@ mod tests {
             clear
         };
         let clear = check(&field, &tiles);
+        // Four at a time: the same answers, at fractional positions and tile edges too.
+        let (w, h) = (field.width() as f32, field.height() as f32);
+        let mut agree = 0;
+        for k in 0..20_000u32 {
+            // Four positions close together, as a group of particles is: the base spreads
+            // over the map, the lanes within 18 px of it (across tile edges).
+            let t = k as f32 * 0.618_034;
+            let at = |j: u32| ((t * 37.1 + j as f32 * 5.9) % w, (t * 11.3 + j as f32 * 4.3) % h);
+            let p = [at(0), at(1), at(2), at(3)];
+            let (x, y) = (Vec4::from_array(p.map(|q| q.0)), Vec4::from_array(p.map(|q| q.1)));
+            let one = p.iter().all(|&(x, y)| tiles.clear(x as u32, y as u32, 2.5));
+            assert_eq!(tiles.clear4(x, y, 2.5), one, "{p:?}");
+            agree += one as u32;
+        }
+        assert!((10..19_990).contains(&agree), "both answers occur: {agree}");
         assert!(clear > 2000, "the test map has open tiles: {clear} clear pixel tests");
         // Melt a block: the tiles it reaches follow the updated field.
         let rect = Rect { x0: 90, y0: 60, x1: 150, y1: 110 };

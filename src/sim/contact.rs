@@ -202,7 +202,13 @@ impl ContactSums {
     /// sums are never read for it (integrate skips rigid materials).
     #[inline(always)]
     pub fn accel(&self, inv_dt2: f32) -> Vec2 {
-        self.push.as_vec2() * inv_dt2
+        self.push_f32() * inv_dt2
+    }
+
+    /// The summed pair terms in f32 (`accel` before the division by dt²).
+    #[inline(always)]
+    pub fn push_f32(&self) -> Vec2 {
+        self.push.as_vec2()
     }
 }
 

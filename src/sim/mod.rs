@@ -16,6 +16,7 @@ mod hash;
 mod heat;
 mod integrate;
 pub mod interactor;
+mod lanes;
 pub mod material;
 mod material_load;
 mod measure;

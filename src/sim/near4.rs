@@ -20,6 +20,7 @@
 //! correctly rounded in every form).
 
 use super::grid::{Hot, HotView};
+use super::lanes::sqrt4;
 use glam::{Vec2, Vec4};
 
 /// Four candidates against one particle, a lane per candidate.
@@ -91,18 +92,6 @@ impl Near4 {
             if normals { ((self.dx / d).to_array(), (self.dy / d).to_array()) } else { ([0.0; 4], [0.0; 4]) };
         Geometry { d: d.to_array(), nx, ny, cut: self.cut.to_array() }
     }
-}
-
-/// The four square roots in one instruction where the CPU has one (SSE on x86-64; glam's
-/// `Vec4::sqrt` takes them lane by lane). IEEE square roots are correctly rounded, so both give
-/// the same bits.
-#[inline(always)]
-fn sqrt4(v: Vec4) -> Vec4 {
-    #[cfg(target_arch = "x86_64")]
-    // SAFETY: SSE is part of every x86-64 CPU (the baseline target).
-    return unsafe { std::arch::x86_64::_mm_sqrt_ps(v.into()) }.into();
-    #[cfg(not(target_arch = "x86_64"))]
-    return v.sqrt();
 }
 
 impl Geometry {

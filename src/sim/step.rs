@@ -171,6 +171,7 @@ impl ParticleWorld {
             config: &self.config,
             field: &self.field,
             tiles: &self.tiles,
+            sleepers: self.sleepers > 0,
             par: self.config.parallelism,
         };
         integrate::run(&mut self.particles, &self.grid.inv, &self.contacts.sums, &self.table, &ip);
