@@ -525,8 +525,13 @@ impl<'a> Bodies<'a> {
     /// The body of slot `i`.
     #[inline(always)]
     fn at(&self, i: usize) -> Body {
-        let motion = (self.pos[i], self.vel[i], self.bias[i]);
-        self.body(motion, self.flags[i], self.material[i].0, self.temperature[i], self.keys[i])
+        // Every input cut to one length (the same cuts every call, hoisted out of the loops):
+        // then one check of `i` covers them all, instead of seven.
+        let n = self.keys.len();
+        let (pos, vel, bias, flags) = (&self.pos[..n], &self.vel[..n], &self.bias[..n], &self.flags[..n]);
+        let (material, temperature) = (&self.material[..n], &self.temperature[..n]);
+        let motion = (pos[i], vel[i], bias[i]);
+        self.body(motion, flags[i], material[i].0, temperature[i], self.keys[i])
     }
 
     /// Every body in slot order into `out`.

@@ -186,9 +186,11 @@ fn visit_block_in<K: PairKernel>(kernel: &K, g: &Grid, s: usize, block: usize, s
         // block and past the next one are empty, and only the own row right of `k` and the
         // row below are visited, both with the other side's share. The two kinds of cell run
         // separate loops, so the inside loop carries none of the edge's clipped ranges.
-        let [up, own, down] = cell.rows;
+        // (The rows' ranges follow one another in sorted order, so the whole 3x3 lies inside
+        // when the row above starts inside and the row below ends inside.)
+        let [up, _, down] = cell.rows;
         let bounds = (before, past);
-        if up.0 >= before && own.0 >= before && own.1 <= past && down.1 <= past {
+        if up.0 >= before && down.1 <= past {
             for k in k..end {
                 visit_particle::<K, true>(kernel, &hot, &cell, k, (s, bounds), sums);
             }
