@@ -97,14 +97,14 @@ pub struct Me<'g> {
 
 /// What one touching (or, with heat, heat-exchanging) pair gives the particle `me`.
 pub struct PairHit {
-    /// Acceleration on `me` before its mass share (the other side gets minus this).
-    force: Vec2,
+    /// The pair's force (times dt²) times `me`'s mass share, and the reaction on the other side
+    /// (minus the force times its share). Scaled here, as soon as the force is known, so the
+    /// shares need not wait in registers until the sums are added.
+    to_me: Vec2,
+    to_other: Vec2,
     ingress: f32,
     /// Conductance x kernel weight (heat stage's rate clamp).
     conduct: f32,
-    /// Mass shares of `me` and of the other side.
-    share_me: f32,
-    share_other: f32,
     other_mat: u8,
     touching: bool,
     /// Relative motion fast enough to wake a sleeper.
@@ -154,14 +154,13 @@ fn pair<'g, const HEAT: bool, const SLEEP: bool>(
     let pc = &me.row[c.mat as usize % MAX_MATERIALS];
     let d = geo.d;
     let conduct = if HEAT { pc.conductance * (1.0 - d / cut) } else { 0.0 };
-    let (share_me, share_other, other_mat) = (pc.share_ab, pc.share_ba, c.mat);
+    let other_mat = c.mat;
     if HEAT && (d >= touch || both_asleep) {
         return Some(PairHit {
-            force: Vec2::ZERO,
+            to_me: Vec2::ZERO,
+            to_other: Vec2::ZERO,
             ingress: 0.0,
             conduct,
-            share_me,
-            share_other,
             other_mat,
             touching: false,
             wakes: false,
@@ -173,7 +172,8 @@ fn pair<'g, const HEAT: bool, const SLEEP: bool>(
     let force = n * (pc.push * (touch - d) - law.damping_less_visc * rel_n) - rel * law.visc;
     let ingress = me.cold.core + c.core - d;
     let wakes = SLEEP && rel.length_squared() > law.wake_step2;
-    Some(PairHit { force, ingress, conduct, share_me, share_other, other_mat, touching: true, wakes })
+    let (to_me, to_other) = (force * pc.share_ab, force * -pc.share_ba);
+    Some(PairHit { to_me, to_other, ingress, conduct, other_mat, touching: true, wakes })
 }
 
 /// A particle's contact sums: what the integrate, heat and react stages read of its contacts.
@@ -287,12 +287,12 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
 
     #[inline(always)]
     fn mine(&self, _: &Me<'g>, acc: &mut ContactSums, hit: &PairHit) {
-        add::<HEAT, TOUCHED, SLEEP>(acc, hit, hit.force * hit.share_me, hit.other_mat);
+        add::<HEAT, TOUCHED, SLEEP>(acc, hit, hit.to_me, hit.other_mat);
     }
 
     #[inline(always)]
     fn theirs(&self, me: &Me<'g>, acc: &mut ContactSums, hit: &PairHit) {
-        add::<HEAT, TOUCHED, SLEEP>(acc, hit, hit.force * -hit.share_other, me.cold.mat);
+        add::<HEAT, TOUCHED, SLEEP>(acc, hit, hit.to_other, me.cold.mat);
     }
 
     /// Only what the kernel sums (the others stay at their defaults).

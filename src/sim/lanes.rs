@@ -159,6 +159,14 @@ impl Xy<Vec4> {
         Vec2::new(self.x[k], self.y[k])
     }
 
+    /// The four lanes as 2D vectors.
+    #[inline(always)]
+    pub fn pairs(&self) -> [Vec2; 4] {
+        let mut out = [Vec2::ZERO; 4];
+        self.store(&mut out);
+        out
+    }
+
     /// Writes the four lanes back as consecutive 2D vectors (two shuffles and two vector
     /// stores).
     #[inline(always)]

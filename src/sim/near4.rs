@@ -20,7 +20,7 @@
 //! correctly rounded in every form).
 
 use super::grid::{Hot, HotView};
-use super::lanes::sqrt4;
+use super::lanes::{Xy, sqrt4};
 use glam::{Vec2, Vec4};
 
 /// Four candidates against one particle, a lane per candidate.
@@ -37,8 +37,8 @@ pub struct Near4 {
 /// The geometry of the four pairs of a group (meaningless in lanes that are not near).
 pub struct Geometry {
     d: [f32; 4],
-    nx: [f32; 4],
-    ny: [f32; 4],
+    /// The unit directions as 2D vectors (a pair law loads its direction in one read).
+    n: [Vec2; 4],
     cut: [f32; 4],
 }
 
@@ -88,16 +88,15 @@ impl Near4 {
     #[inline(always)]
     pub fn geometry(&self, normals: bool) -> Geometry {
         let d = sqrt4(self.d2);
-        let (nx, ny) =
-            if normals { ((self.dx / d).to_array(), (self.dy / d).to_array()) } else { ([0.0; 4], [0.0; 4]) };
-        Geometry { d: d.to_array(), nx, ny, cut: self.cut.to_array() }
+        let n = if normals { Xy { x: self.dx / d, y: self.dy / d }.pairs() } else { [Vec2::ZERO; 4] };
+        Geometry { d: d.to_array(), n, cut: self.cut.to_array() }
     }
 }
 
 impl Geometry {
     #[inline(always)]
     pub fn lane(&self, k: usize) -> PairGeometry {
-        PairGeometry { d: self.d[k], n: Vec2::new(self.nx[k], self.ny[k]), cut: self.cut[k] }
+        PairGeometry { d: self.d[k], n: self.n[k], cut: self.cut[k] }
     }
 }
 
