@@ -340,6 +340,7 @@ impl Contacts {
         &mut self,
         (grid, law, par): (&Grid, Law, Parallelism),
     ) {
+        assert!(!HEAT || grid.heat_terms, "the grid of a heat substep holds the reaches");
         let kernel = Kernel::<HEAT, TOUCHED, SLEEP> { grid, pairs: &self.pairs, law };
         // The sums are the output (`Out` is empty: a vector of nothing allocates nothing).
         halfshell::run(grid, par, &kernel, &mut self.sums, &mut Vec::new());

@@ -10,7 +10,10 @@
 //! it is deterministic: a stable sort of integer keys (keys and body copies in parallel chunks,
 //! the counting itself serial in slot order). On more than one thread the serial counting runs
 //! beside the body copy, which is then made in slot order and gathered into cell order: the
-//! same grid, with the sort off the critical path.
+//! same grid, with the sort off the critical path. The reaches and temperatures, which only the
+//! heat and interactor passes read, are gathered only on the substeps that run those
+//! (`GridInput::heat_terms`), and a body is 32 bytes: on 40 ticks of the 32k dam break at two
+//! threads (cachegrind, L2 as the last level) 4 % fewer data references and 7 % fewer misses.
 
 use super::config::Parallelism;
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable, Phase};
@@ -100,6 +103,9 @@ pub struct GridInput<'a> {
     /// Still ticks before sleeping (0: never); `sleepers`: how many sleep now.
     pub sleep_after: u8,
     pub sleepers: usize,
+    /// A pass of this substep reads the reaches and temperatures (heat, interactors): else the
+    /// grid leaves them out (`Grid::heat_terms`).
+    pub heat_terms: bool,
     pub par: Parallelism,
 }
 
@@ -120,6 +126,9 @@ pub struct Grid {
     pub(crate) cold: Vec<Cold>,
     /// Temperature by sorted index (heat and interactor passes).
     pub(crate) temp: Vec<f32>,
+    /// Whether this build filled the reaches and temperatures (`GridInput::heat_terms`); else
+    /// `temp` is empty and every reach NaN.
+    pub(crate) heat_terms: bool,
     /// Per cell, whether it holds an awake particle; empty while nothing sleeps.
     awake: Vec<bool>,
     keys: Vec<u32>,
@@ -128,12 +137,15 @@ pub struct Grid {
     scratch: Reorder,
 }
 
-/// What the grid keeps of one particle, in slot order until the sort's permutation gathers it.
+/// What the grid keeps of one particle, in slot order until the sort's permutation gathers it:
+/// 32 bytes (the reach follows from the material, and the temperature is gathered only where a
+/// pass reads it, `fill_sorted`).
 #[derive(Clone, Copy, Default)]
 struct Body {
-    hot: Hot,
     cold: Cold,
-    temp: f32,
+    pos: Vec2,
+    /// Contact radius.
+    radius: f32,
     key: u32,
 }
 
@@ -310,13 +322,21 @@ impl Grid {
                 || bodies.copy(input.par, by_slot),
             );
             let by_slot = &*by_slot;
-            fill_sorted(input.par, perm, out, |i| by_slot[i]);
+            fill_sorted(input, perm, out, &bodies, |i| by_slot[i]);
         } else {
             // On one thread the copy would only add a pass over memory: the bodies go straight
             // into cell order. The same values either way.
             counting_sort(keys, cells, start, perm, inv);
-            fill_sorted(input.par, perm, out, move |i| bodies.at(i));
+            fill_sorted(
+                input,
+                perm,
+                out,
+                &bodies,
+                #[inline(always)]
+                move |i| bodies.at(i),
+            );
         }
+        self.heat_terms = input.heat_terms;
         if input.reorder {
             self.reorder(p, input.par);
         }
@@ -384,14 +404,19 @@ fn onto_grid(c: f32, max: f32) -> u32 {
 /// The grid's arrays by sorted index: `hot`, `cold`, `skey` and `temp`.
 type SortedOut<'a> = (&'a mut HotLanes, &'a mut Vec<Cold>, &'a mut Vec<u32>, &'a mut Vec<f32>);
 
-/// One chunk of the sorted arrays: x, y, radius, reach, cold, cell, temperature.
-type SortedChunk<'c> = (
-    (&'c mut [f32], (&'c mut [f32], (&'c mut [f32], &'c mut [f32]))),
-    (&'c mut [Cold], (&'c mut [u32], &'c mut [f32])),
-);
+/// One chunk of the sorted arrays: x, y, radius, reach, cold, cell.
+type SortedChunk<'c> =
+    ((&'c mut [f32], (&'c mut [f32], (&'c mut [f32], &'c mut [f32]))), (&'c mut [Cold], &'c mut [u32]));
 
-/// Fills the bodies in cell order: sorted index k from slot `perm[k]`, whose body `body` gives.
-fn fill_sorted(par: Parallelism, perm: &[u32], out: SortedOut, body: impl Fn(usize) -> Body + Sync + Copy) {
+/// Fills the bodies in cell order: sorted index k from slot `perm[k]`, whose body `body` gives
+/// (from `bodies`: the reach, and the temperature where the substep reads it).
+fn fill_sorted(
+    input: &GridInput,
+    perm: &[u32],
+    out: SortedOut,
+    bodies: &Bodies,
+    body: impl Fn(usize) -> Body + Sync + Copy,
+) {
     let (hot, cold, skey, temp) = out;
     let n = perm.len();
     for lane in [&mut hot.x, &mut hot.y, &mut hot.radius, &mut hot.reach] {
@@ -400,22 +425,50 @@ fn fill_sorted(par: Parallelism, perm: &[u32], out: SortedOut, body: impl Fn(usi
         lane[n..].fill(f32::NAN);
     }
     cold.resize(n, Cold::default());
-    temp.resize(n, 0.0);
     skey.resize(n, 0);
     let lanes = (&mut hot.x[..n], (&mut hot.y[..n], (&mut hot.radius[..n], &mut hot.reach[..n])));
-    let out = (lanes, (cold.as_mut_slice(), (skey.as_mut_slice(), temp.as_mut_slice())));
-    for_chunks(par, out, |s, ((x, (y, (radius, reach))), (cold, (skey, temp))): SortedChunk| {
+    let out = (lanes, (cold.as_mut_slice(), skey.as_mut_slice()));
+    // Reaches only where a pass reads them (else never-near NaN).
+    if input.heat_terms {
+        gather_sorted::<true>(input.par, perm, out, bodies, body);
+    } else {
+        gather_sorted::<false>(input.par, perm, out, bodies, body);
+    }
+    temp.clear();
+    if input.heat_terms {
+        temp.resize(n, 0.0);
+        let temperature = bodies.temperature;
+        for_chunks(input.par, temp.as_mut_slice(), |s, out: &mut [f32]| {
+            for (o, &i) in out.iter_mut().zip(&perm[s..]) {
+                *o = temperature[i as usize];
+            }
+        });
+    }
+}
+
+/// The gather of `fill_sorted` into the chunks of `out`, with or without the reaches (inlined,
+/// so that the body closure is too).
+#[inline(always)]
+fn gather_sorted<const REACH: bool>(
+    par: Parallelism,
+    perm: &[u32],
+    out: SortedChunk,
+    bodies: &Bodies,
+    body: impl Fn(usize) -> Body + Sync + Copy,
+) {
+    for_chunks(par, out, |s, ((x, (y, (radius, reach))), (cold, skey)): SortedChunk| {
         // Every slice cut to the chunk's length: one bounds check on `k` covers them all.
         let n = x.len();
         let (perm, y, radius, reach) = (&perm[s..s + n], &mut y[..n], &mut radius[..n], &mut reach[..n]);
-        let (cold, skey, temp) = (&mut cold[..n], &mut skey[..n], &mut temp[..n]);
+        let (cold, skey) = (&mut cold[..n], &mut skey[..n]);
         // A copy of `body` of the chunk's own: what it captures can stay in registers (through
         // the shared closure, every slice's pointer and length were reloaded per particle).
         let gather = body;
         for k in 0..n {
             let b = gather(perm[k] as usize);
-            (x[k], y[k], radius[k], reach[k]) = (b.hot.x, b.hot.y, b.hot.radius, b.hot.reach);
-            (cold[k], skey[k], temp[k]) = (b.cold, b.key, b.temp);
+            let r = if REACH { bodies.reach(&b.cold) } else { f32::NAN };
+            (x[k], y[k], radius[k], reach[k]) = (b.pos.x, b.pos.y, b.radius, r);
+            (cold[k], skey[k]) = (b.cold, b.key);
         }
     });
 }
@@ -495,14 +548,7 @@ impl<'a> Bodies<'a> {
 
     /// The body of one slot from its fields.
     #[inline(always)]
-    fn body(
-        &self,
-        (mut pos, mut vel, bias): (Vec2, Vec2, f32),
-        flags: u8,
-        mat: u8,
-        temp: f32,
-        key: u32,
-    ) -> Body {
+    fn body(&self, (mut pos, mut vel, bias): (Vec2, Vec2, f32), flags: u8, mat: u8, key: u32) -> Body {
         let m = self.mats[mat as usize % MAX_MATERIALS];
         if m.interactor {
             // Interactors sweep this tick's move (`vel`) over the substeps.
@@ -512,14 +558,16 @@ impl<'a> Bodies<'a> {
             vel = Vec2::ZERO;
         }
         let core = m.radius + if m.interactor { bias } else { 0.0 };
-        let reach = if m.interactor { core } else { m.reach };
         let asleep = sleep::asleep(flags, self.sleep_after);
-        Body {
-            hot: Hot { x: pos.x, y: pos.y, radius: m.radius + bias, reach },
-            cold: Cold { vel, core, mat, asleep },
-            temp,
-            key,
-        }
+        Body { pos, radius: m.radius + bias, cold: Cold { vel, core, mat, asleep }, key }
+    }
+
+    /// The largest radius a body can have: an interactor's own size, else its material's radius
+    /// with the largest bias.
+    #[inline(always)]
+    fn reach(&self, c: &Cold) -> f32 {
+        let m = self.mats[c.mat as usize % MAX_MATERIALS];
+        if m.interactor { c.core } else { m.reach }
     }
 
     /// The body of slot `i`.
@@ -529,9 +577,8 @@ impl<'a> Bodies<'a> {
         // then one check of `i` covers them all, instead of seven.
         let n = self.keys.len();
         let (pos, vel, bias, flags) = (&self.pos[..n], &self.vel[..n], &self.bias[..n], &self.flags[..n]);
-        let (material, temperature) = (&self.material[..n], &self.temperature[..n]);
-        let motion = (pos[i], vel[i], bias[i]);
-        self.body(motion, flags[i], material[i].0, temperature[i], self.keys[i])
+        let material = &self.material[..n];
+        self.body((pos[i], vel[i], bias[i]), flags[i], material[i].0, self.keys[i])
     }
 
     /// Every body in slot order into `out`.
@@ -542,10 +589,9 @@ impl<'a> Bodies<'a> {
             let r = s..s + out.len();
             let (pos, vel, bias) = (&self.pos[r.clone()], &self.vel[r.clone()], &self.bias[r.clone()]);
             let (flags, material) = (&self.flags[r.clone()], &self.material[r.clone()]);
-            let (temperature, keys) = (&self.temperature[r.clone()], &self.keys[r]);
+            let keys = &self.keys[r];
             for (k, body) in out.iter_mut().enumerate() {
-                let motion = (pos[k], vel[k], bias[k]);
-                *body = self.body(motion, flags[k], material[k].0, temperature[k], keys[k]);
+                *body = self.body((pos[k], vel[k], bias[k]), flags[k], material[k].0, keys[k]);
             }
         });
     }

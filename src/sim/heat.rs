@@ -143,6 +143,7 @@ impl Heat {
         p: &mut Particles,
         hp: &HeatParams,
     ) {
+        assert!(grid.heat_terms, "the grid of a heat pass holds the reaches and temperatures");
         self.scale.resize(grid.len(), 1.0);
         let dt = hp.dt;
         let mut mats = [MatHeat::default(); MAX_MATERIALS];

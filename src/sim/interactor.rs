@@ -78,6 +78,7 @@ impl Interactors {
 
     /// Adds this substep's contacts of every interactor.
     pub fn record(&mut self, p: &Particles, grid: &Grid, table: &MaterialTable, dt: f32) {
+        assert!(grid.heat_terms, "the grid of a substep with interactors holds the reaches and temperatures");
         for (index, acc) in &mut self.list {
             let k = grid.inv[p.handles.slot_of_index(*index)] as usize;
             let hi = grid.hot(k);

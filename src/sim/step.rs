@@ -136,6 +136,7 @@ impl ParticleWorld {
             reorder,
             sleep_after: self.config.sleep_after,
             sleepers: self.sleepers,
+            heat_terms: by_reach || !self.interactors.is_empty(),
             par: self.config.parallelism,
         };
         self.grid.build(&mut self.particles, &input);
