@@ -52,16 +52,16 @@ fn band_bias(w: &ParticleWorld, lo: f32, hi: f32) -> f32 {
     band.iter().map(|x| x.1).sum::<f32>() / band.len() as f32
 }
 
-#[test]
-fn column_of_100_layers_holds_still() {
-    let mut s = scenes::column(100, 20);
+/// The 100-layer column of `width` settled 3000 ticks: the hard case's assertions.
+fn column_holds_still(width: usize) {
+    let mut s = scenes::column(100, width);
     // The solver itself holds the column: sleeping (which would freeze it once still, and is
     // tested in tests/sleep.rs) is off here.
     s.world.config_mut().sleep_after = 0;
     let top = |w: &ParticleWorld| w.positions().iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
     // Judged over windows of ticks, not at single ticks: a settling column still slips now
-    // and then (a short rise of the rms speed every few hundred ticks), and a single-tick
-    // reading says more about the phase of that cycle than about the column.
+    // and then (a short rise of the rms speed), and a single-tick reading says more about the
+    // phase of that cycle than about the column.
     let mut rms = Vec::with_capacity(3000);
     let mut top_mid = 0.0;
     for t in 1..=3000 {
@@ -75,25 +75,40 @@ fn column_of_100_layers_holds_still() {
     let min_d = s.world.min_pair_distance();
     // At rest at the end: the mean over the last 100 ticks.
     let at_rest = mean(2900..3000);
-    assert!(at_rest <= 1e-3, "rms speed {at_rest:e} diameters/tick over the last 100 ticks");
+    assert!(at_rest <= 1e-3, "{width} wide: rms speed {at_rest:e} diameters/tick over the last 100 ticks");
     // Not growing: the last 500 ticks at most 1.5x the 500 before (floor 2e-4, a fifth of
     // the limit, where the settled column's residual motion fluctuates).
     let (earlier, later) = (mean(2000..2500), mean(2500..3000));
     assert!(
         later <= earlier.max(2e-4) * 1.5,
-        "rms growing: {earlier:e} over ticks 2000-2500 -> {later:e} over 2500-3000"
+        "{width} wide: rms growing: {earlier:e} over ticks 2000-2500 -> {later:e} over 2500-3000"
     );
-    assert!(min_d >= 0.4, "minimum pair distance {min_d} diameters");
+    assert!(min_d >= 0.4, "{width} wide: minimum pair distance {min_d} diameters");
     // The bias (rate 0.12/s) is still converging; growth over the last 500 ticks stays
     // under a tenth of a diameter.
-    assert!(top(&s.world) >= top_mid - 0.4, "column grew: top {top_mid} -> {}", top(&s.world));
+    assert!(top(&s.world) >= top_mid - 0.4, "{width} wide: column grew: top {top_mid} -> {}", top(&s.world));
     let (upper, middle, lower) =
         (band_bias(&s.world, 0.0, 0.25), band_bias(&s.world, 0.375, 0.625), band_bias(&s.world, 0.75, 1.0));
     assert!(
         upper < middle && middle < lower && lower > 0.05,
-        "bias (pressure) by depth: {upper} {middle} {lower}"
+        "{width} wide: bias (pressure) by depth: {upper} {middle} {lower}"
     );
     assert_eq!(s.world.nonfinite_count(), 0);
+}
+
+#[test]
+fn column_of_100_layers_holds_still() {
+    column_holds_still(20);
+}
+
+/// The same column one and two particles narrower and wider: whether a column comes to rest
+/// by tick 3000 must not hinge on one sequence of roundings (before the bias dead band and the
+/// lower pair damping, the 20-wide column passed while 18, 19 and 22 kept slipping).
+#[test]
+fn columns_of_neighbouring_widths_hold_still_too() {
+    for width in [18, 19, 21, 22] {
+        column_holds_still(width);
+    }
 }
 
 #[test]

@@ -31,7 +31,10 @@ pub struct SimConfig {
     /// Fraction of a pair's overlap removed per substep (per-pair strength multiplies it).
     /// Explicit Verlet on a hex packing is stable while about 6 stiffness + 12 damping < 4.
     pub stiffness: f32,
-    /// Fraction of the relative normal velocity of a touching pair removed per substep.
+    /// Fraction of the relative normal velocity of a touching pair removed per substep. Below
+    /// the explicit bound on purpose: at 0.1 some 100-layer columns (19 wide) never came to
+    /// rest but kept a steady oscillation of 1e-2 diameters per tick; at 0.08, with the bias
+    /// dead band, every width from 14 to 30 settled.
     pub pair_damping: f32,
     /// Fraction of the relative tangential velocity of a touching pair removed per substep
     /// (viscosity; damps the shear modes of resting piles).
@@ -47,6 +50,11 @@ pub struct SimConfig {
     pub bias_expand: f32,
     /// Lerp rate toward a smaller bias, per second; the seed: about 4x the expansion rate.
     pub bias_contract: f32,
+    /// Dead band of the bias lerp, as a fraction of the particle radius: within it of its
+    /// target the bias stays put. Without it the bias and the overlaps it sets chase each
+    /// other (a larger bias pushes the pair apart, which lowers its target), a cycle that kept
+    /// the 100-layer column slipping for good at most widths (tests/stability.rs).
+    pub bias_band: f32,
     /// Largest displacement per substep as a fraction of the particle radius (< 1: no tunnel
     /// through 1-px walls, NUMERICS).
     pub max_step: f32,
@@ -70,12 +78,13 @@ impl Default for SimConfig {
             substeps: 4,
             gravity: Vec2::new(0.0, 300.0),
             stiffness: 0.25,
-            pair_damping: 0.1,
+            pair_damping: 0.08,
             pair_viscosity: 0.05,
             bias_gain: 0.5,
             bias_max: 0.5,
             bias_expand: 0.12,
             bias_contract: 0.48,
+            bias_band: 0.03,
             max_step: 0.9,
             foam_threshold: 90.0,
             ambient_temperature: 20.0,

@@ -9,7 +9,7 @@
 //! walls push out along the field's normal (nearest wall point, exact in concave corners); the
 //! velocity loses its parts into the walls and the tangential part takes the wall friction. The radius
 //! bias is lerped toward its target, contracting about 4x faster than it expands (seed
-//! "Maintaining the incompressibility of liquid").
+//! "Maintaining the incompressibility of liquid"), and stays put within a dead band of it.
 //!
 //! Four consecutive particles of one free material, awake and clear of walls after the move (a
 //! fluid away from walls: 96 % of the groups of the 32k dam break) take one set of vector
@@ -144,8 +144,9 @@ struct MatStep {
     /// Largest displacement per substep (px).
     max_step: f32,
     wall_friction: f32,
-    /// Largest radius bias (px).
+    /// Largest radius bias (px), and the dead band of its lerp (px).
     bias_cap: f32,
+    bias_band: f32,
 }
 
 /// What integrating a particle reads besides its own arrays: the step's factors, the
@@ -250,7 +251,10 @@ fn settle<L: Lane>(
     let target = L::splat(law.bias_gain) * ingress;
     let target = L::select(zero.gt(target), zero, target);
     let target = L::select(target.gt(cap), cap, target);
-    let rate = L::select(target.gt(bias), L::splat(law.expand), L::splat(law.contract));
+    // Within the dead band of its target the bias stays put (`SimConfig::bias_band`).
+    let band = L::splat(m.bias_band);
+    let shrink = L::select(bias.gt(target + band), L::splat(law.contract), zero);
+    let rate = L::select(target.gt(bias + band), L::splat(law.expand), shrink);
     (impact, bias + rate * (target - bias))
 }
 
@@ -269,6 +273,7 @@ impl<'a> Law<'a> {
                 max_step: cfg.max_step * m.radius,
                 wall_friction: m.wall_friction,
                 bias_cap: cfg.bias_max * m.radius,
+                bias_band: cfg.bias_band * m.radius,
             };
         }
         Law {
