@@ -11,6 +11,7 @@
 use glam::Vec2;
 
 use super::signed::{NO_NEAR, SignedField, unpack};
+use super::tiles::{FLAT_MARGIN, Flat, Tiles};
 
 /// How to move a disc out of a wall.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -187,6 +188,37 @@ impl SignedField {
         self.surface(&q, best)
     }
 
+    /// `push_out` where the tile of `p` says its walls are one straight face (`Flat`): the
+    /// square at the foot of the perpendicular from `p` is then the nearest wall square, and
+    /// its closest point the one the full search would find (the face's point nearest to `p`
+    /// is unique), so the answer is the same to the bit, without the search (a test compares
+    /// them). Elsewhere, or for a disc wider than the face's margin, `push_out` itself.
+    pub fn push_out_flat(&self, p: Vec2, radius: f32, tiles: &Tiles) -> Option<PushOut> {
+        let q = self.query(p)?;
+        let foot = match (q.inside, radius <= FLAT_MARGIN as f32) {
+            // Outside the map a pixel counts as wall (inside): never here.
+            (false, true) => match tiles.flat(q.c.0 as u32, q.c.1 as u32) {
+                Flat::Floor(y) => Some((q.c.0, y)),
+                Flat::Ceiling(y) => Some((q.c.0, y - 1)),
+                Flat::Left(x) => Some((x - 1, q.c.1)),
+                Flat::Right(x) => Some((x, q.c.1)),
+                Flat::Other => None,
+            },
+            _ => None,
+        };
+        let Some(square) = foot else { return self.push_out(p, radius) };
+        let mut best = Best::NONE;
+        consider(&mut best, q.p, square);
+        if best.d2 == 0.0 {
+            // On the face's line itself the surface's normal comes from the field's slope and
+            // the square the search settles on: leave that case to the search.
+            return self.push_out(p, radius);
+        }
+        let s = self.surface(&q, best)?;
+        let depth = radius + s.distance;
+        (depth > 0.0).then_some(PushOut { normal: s.normal, depth })
+    }
+
     /// How to move a disc of `radius` centred at `p` out of the walls; `None` when it is clear
     /// (it does not overlap any wall) or there is nowhere to go (see [`Self::nearest_surface`]).
     /// Exact for radii up to the clamp distance minus 1.5 px; walls farther than the clamp are
@@ -211,6 +243,7 @@ impl SignedField {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::field::Rect;
     use crate::field::compare::brute_surface;
     use crate::field::testmaps::{self, SplitMix64};
 
@@ -342,5 +375,56 @@ mod tests {
         );
         assert!(open.push_out(Vec2::new(40.0, 40.0), 1e9).is_none());
         assert!(open.push_out(Vec2::new(3.0, 30.0), f32::NAN).is_none());
+    }
+
+    #[test]
+    fn the_flat_short_cut_is_the_exact_push_out_of_a_straight_face() {
+        // A box with a pillar (its corners are not flat), a cave (mostly not), and the box again
+        // after a melt changed the walls (the tiles follow).
+        let mut boxed = crate::field::WallMap::new(120, 90).unwrap();
+        boxed.fill_rect(Rect::new(0, 0, 120, 90), true);
+        boxed.fill_rect(Rect::new(4, 4, 116, 86), false);
+        boxed.fill_rect(Rect::new(50, 40, 60, 86), true);
+        let mut melted = boxed.clone();
+        melted.fill_rect(Rect::new(50, 40, 60, 60), false);
+        let mut rng = SplitMix64::new(11);
+        let (mut flat, mut same) = (0, 0);
+        for walls in [boxed, testmaps::cave(160, 120, 5), melted] {
+            let f = SignedField::exact(&walls);
+            let tiles = Tiles::new(&f);
+            let (w, h) = (f.width() as f32, f.height() as f32);
+            for _ in 0..60_000 {
+                let p = Vec2::new(rng.unit() * w, rng.unit() * h);
+                let radius = rng.unit() * 6.0;
+                let (a, b) = (f.push_out_flat(p, radius, &tiles), f.push_out(p, radius));
+                let c = (p.x as u32, p.y as u32);
+                let free = !f.is_wall_px(c.0 as i32, c.1 as i32);
+                let face = free
+                    && b.is_some()
+                    && tiles.flat(c.0, c.1) != Flat::Other
+                    && radius <= FLAT_MARGIN as f32;
+                match (a, b) {
+                    (Some(a), Some(b)) => {
+                        // The search's answer is the nearest square up to f32 rounding of the
+                        // squared distance (ties keep the first square found); the short cut
+                        // takes the foot of the perpendicular.
+                        assert!(
+                            angle(a.normal, b.normal) < 2e-3 && (a.depth - b.depth).abs() < 1e-5,
+                            "{p} {a:?} {b:?}"
+                        );
+                        if face {
+                            assert!(a.normal.x.abs() == 1.0 || a.normal.y.abs() == 1.0, "{p}: {a:?}");
+                            let (_, d) = brute_surface(&walls, p).expect("a wall is near");
+                            assert!((a.depth - (radius - d)).abs() < 1e-5, "{p}");
+                        }
+                        same += (a == b) as u32;
+                    }
+                    (a, b) => assert_eq!(a, b, "{p} radius {radius}"),
+                }
+                flat += face as u32;
+            }
+        }
+        assert!(flat > 3000, "the short cut was taken {flat} times");
+        assert!(same > flat, "off the faces, and mostly on them, the same bits: {same} of {flat}");
     }
 }

@@ -5,6 +5,11 @@
 //! the field's rows are not (perf put about half of the integrate stage's samples on its one
 //! field read per particle). Conservative: "clear" here implies clear at the pixel; otherwise
 //! ask the pixel.
+//!
+//! Per tile also the shape of the walls near it where that is one straight face (`Flat`): the
+//! floor, ceiling and side walls of a box or a level's straight edges, where most resting
+//! particles touch a wall. There the nearest wall point is the foot of the perpendicular, and
+//! the push-out needs no search (`SignedField::push_out_flat`).
 
 use super::signed::SignedField;
 use super::wallmap::Rect;
@@ -13,6 +18,28 @@ use glam::Vec4;
 /// Tile side in pixels.
 pub const TILE: u32 = 16;
 
+/// How far around a tile (px) its `Flat` holds: a disc of at most this radius centred in the
+/// tile meets no wall but that face.
+pub const FLAT_MARGIN: u32 = 4;
+
+/// The walls within `FLAT_MARGIN` of a tile, where they are exactly one axis-aligned
+/// half-plane (outside the map counts as wall): the pixels of row or column `at` onwards are
+/// wall, those before it free (`Floor`, `Right`), or the other way round (`Ceiling`, `Left`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Flat {
+    /// Anything else: no wall near, a corner, a slope, rock on both sides.
+    #[default]
+    Other,
+    /// Rows `y >= at` are wall.
+    Floor(i32),
+    /// Rows `y < at` are wall.
+    Ceiling(i32),
+    /// Columns `x < at` are wall.
+    Left(i32),
+    /// Columns `x >= at` are wall.
+    Right(i32),
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct Tiles {
     /// Tiles per row and per column.
@@ -20,26 +47,29 @@ pub struct Tiles {
     th: u32,
     /// Largest signed distance per tile, row-major.
     max: Vec<f32>,
+    /// The wall face near each tile, row-major.
+    flat: Vec<Flat>,
 }
 
 impl Tiles {
     /// The tiles of `field`.
     pub fn new(field: &SignedField) -> Tiles {
         let (tw, th) = (field.width().div_ceil(TILE), field.height().div_ceil(TILE));
-        let mut t = Tiles { tw, th, max: vec![f32::NEG_INFINITY; (tw * th) as usize] };
+        let n = (tw * th) as usize;
+        let mut t = Tiles { tw, th, max: vec![f32::NEG_INFINITY; n], flat: vec![Flat::Other; n] };
         t.update(field, Rect::full(field.width(), field.height()));
         t
     }
 
-    /// Recomputes the tiles that overlap `changed` (pixels) after `field` changed there; a
-    /// field of another size rebuilds all.
+    /// Recomputes the tiles that overlap `changed` (pixels) after `field` changed there, and
+    /// the faces of those within `FLAT_MARGIN` of it; a field of another size rebuilds all.
     pub fn update(&mut self, field: &SignedField, changed: Rect) {
         if (self.tw, self.th) != (field.width().div_ceil(TILE), field.height().div_ceil(TILE)) {
             *self = Tiles::new(field);
             return;
         }
         let (w, h) = (field.width(), field.height());
-        let changed = changed.grow_clipped(0, w, h);
+        let changed = changed.grow_clipped(FLAT_MARGIN, w, h);
         let dist = field.distances();
         for ty in changed.y0 / TILE..changed.y1.div_ceil(TILE) {
             for tx in changed.x0 / TILE..changed.x1.div_ceil(TILE) {
@@ -49,8 +79,16 @@ impl Tiles {
                     .flat_map(|y| &dist[(y * w + x0) as usize..(y * w + x1) as usize])
                     .fold(f32::NEG_INFINITY, |m, &d| m.max(d));
                 self.max[(ty * self.tw + tx) as usize] = m;
+                self.flat[(ty * self.tw + tx) as usize] = face(field, tx, ty);
             }
         }
+    }
+
+    /// The wall face near the tile of pixel (x, y) of the map (`Other` outside it).
+    #[inline(always)]
+    pub fn flat(&self, x: u32, y: u32) -> Flat {
+        let (tx, ty) = (x / TILE, y / TILE);
+        if tx < self.tw && ty < self.th { self.flat[(ty * self.tw + tx) as usize] } else { Flat::Other }
     }
 
     /// True when pixel (x, y) of the map lies in a tile whose every pixel is farther than
@@ -80,6 +118,36 @@ impl Tiles {
         let (tx, ty) = (x / TILE, y / TILE);
         if tx < self.tw && ty < self.th { self.max[(ty * self.tw + tx) as usize] } else { f32::INFINITY }
     }
+}
+
+/// The `Flat` of tile (tx, ty): the walls of the tile grown by `FLAT_MARGIN` tested against
+/// each of the four half-planes, whose edge is where the region's first column (or row) turns
+/// to wall.
+fn face(field: &SignedField, tx: u32, ty: u32) -> Flat {
+    let m = FLAT_MARGIN as i32;
+    let (x0, y0) = ((tx * TILE) as i32 - m, (ty * TILE) as i32 - m);
+    let (x1, y1) = (x0 + (TILE as i32) + 2 * m, y0 + (TILE as i32) + 2 * m);
+    let wall = |x: i32, y: i32| field.is_wall_px(x, y);
+    // The region is exactly `wall(x, y) == is_wall(x, y)`, with walls and free pixels both in it.
+    let exactly =
+        |is_wall: &dyn Fn(i32, i32) -> bool| (y0..y1).all(|y| (x0..x1).all(|x| wall(x, y) == is_wall(x, y)));
+    // Where the first column (row) changes from free to wall or back, strictly inside.
+    let edge = |along: &dyn Fn(i32) -> bool, lo: i32, hi: i32| (lo + 1..hi).find(|&k| along(k) != along(lo));
+    if let Some(at) = edge(&|y| wall(x0, y), y0, y1) {
+        let face = if wall(x0, y0) { Flat::Ceiling(at) } else { Flat::Floor(at) };
+        let rows = |y: i32| if wall(x0, y0) { y < at } else { y >= at };
+        if exactly(&|_, y| rows(y)) {
+            return face;
+        }
+    }
+    if let Some(at) = edge(&|x| wall(x, y0), x0, x1) {
+        let face = if wall(x0, y0) { Flat::Left(at) } else { Flat::Right(at) };
+        let cols = |x: i32| if wall(x0, y0) { x < at } else { x >= at };
+        if exactly(&|x, _| cols(x)) {
+            return face;
+        }
+    }
+    Flat::Other
 }
 
 /// The four lanes truncated toward zero, as floats again (`0 <= v < 2^24`: exact).
@@ -165,5 +233,28 @@ mod tests {
             fresh.max.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
             tiles.max.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
         );
+        assert_eq!(fresh.flat, tiles.flat);
+    }
+
+    #[test]
+    fn a_box_has_flat_faces_along_its_walls_and_none_at_its_corners() {
+        let mut walls = crate::field::WallMap::new(96, 64).unwrap();
+        walls.fill_rect(Rect::new(0, 0, 96, 64), true);
+        walls.fill_rect(Rect::new(4, 4, 92, 60), false);
+        let tiles = Tiles::new(&SignedField::exact(&walls));
+        // Mid-floor, mid-ceiling and the two sides (tiles 16 px; the box is 6 x 4 tiles).
+        assert_eq!(tiles.flat(40, 62), Flat::Floor(60));
+        assert_eq!(tiles.flat(40, 1), Flat::Ceiling(4));
+        assert_eq!(tiles.flat(2, 30), Flat::Left(4));
+        assert_eq!(tiles.flat(94, 30), Flat::Right(92));
+        // Corners see two faces; the middle sees none within the margin.
+        assert_eq!(tiles.flat(2, 2), Flat::Other);
+        assert_eq!(tiles.flat(93, 61), Flat::Other);
+        assert_eq!(tiles.flat(40, 30), Flat::Other);
+        // A notch in the floor spoils its tile and the neighbours within the margin only.
+        walls.fill_rect(Rect::new(40, 59, 41, 60), true);
+        let tiles = Tiles::new(&SignedField::exact(&walls));
+        assert_eq!(tiles.flat(40, 62), Flat::Other);
+        assert_eq!(tiles.flat(70, 62), Flat::Floor(60));
     }
 }

@@ -108,12 +108,13 @@ fn pixel(size: Vec2, x: Vec2) -> Option<(u32, u32)> {
 }
 
 /// Moves `x` out of the walls (a position `clear_of_walls` did not clear); returns the new
-/// position and the walls touched.
+/// position and the walls touched. (Near a straight wall face the push-out takes the tiles'
+/// short cut, `SignedField::push_out_flat`.)
 #[inline]
-pub fn resolve_walls(field: &SignedField, mut x: Vec2, radius: f32) -> (Vec2, WallHits) {
+pub fn resolve_walls(field: &SignedField, tiles: &Tiles, mut x: Vec2, radius: f32) -> (Vec2, WallHits) {
     let mut hits = WallHits::default();
     for _ in 0..WALL_PASSES {
-        match field.push_out(x, radius) {
+        match field.push_out_flat(x, radius, tiles) {
             Some(po) if po.depth > 0.0 => {
                 x += po.normal * po.depth;
                 hits.normals[hits.n] = po.normal;
@@ -318,7 +319,7 @@ impl<'a> Law<'a> {
             c.pos[k] = x + disp;
             disp
         } else {
-            let (xn, wall) = resolve_walls(self.field, x + disp, m.radius);
+            let (xn, wall) = resolve_walls(self.field, self.tiles, x + disp, m.radius);
             c.pos[k] = xn;
             // After a push-out the velocity is the realised displacement (a blocked particle
             // stops), less any bounce the correction added.
