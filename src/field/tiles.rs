@@ -120,32 +120,29 @@ impl Tiles {
     }
 }
 
-/// The `Flat` of tile (tx, ty): the walls of the tile grown by `FLAT_MARGIN` tested against
-/// each of the four half-planes, whose edge is where the region's first column (or row) turns
-/// to wall.
+/// The `Flat` of tile (tx, ty): the walls of the tile grown by `FLAT_MARGIN`, tested against
+/// the half-plane whose edge is where the region's first column (then first row) turns from
+/// its corner's kind to the other.
 fn face(field: &SignedField, tx: u32, ty: u32) -> Flat {
     let m = FLAT_MARGIN as i32;
     let (x0, y0) = ((tx * TILE) as i32 - m, (ty * TILE) as i32 - m);
     let (x1, y1) = (x0 + (TILE as i32) + 2 * m, y0 + (TILE as i32) + 2 * m);
     let wall = |x: i32, y: i32| field.is_wall_px(x, y);
-    // The region is exactly `wall(x, y) == is_wall(x, y)`, with walls and free pixels both in it.
+    let corner = wall(x0, y0);
+    // Every pixel of the region is wall exactly where `half` says.
     let exactly =
-        |is_wall: &dyn Fn(i32, i32) -> bool| (y0..y1).all(|y| (x0..x1).all(|x| wall(x, y) == is_wall(x, y)));
-    // Where the first column (row) changes from free to wall or back, strictly inside.
-    let edge = |along: &dyn Fn(i32) -> bool, lo: i32, hi: i32| (lo + 1..hi).find(|&k| along(k) != along(lo));
-    if let Some(at) = edge(&|y| wall(x0, y), y0, y1) {
-        let face = if wall(x0, y0) { Flat::Ceiling(at) } else { Flat::Floor(at) };
-        let rows = |y: i32| if wall(x0, y0) { y < at } else { y >= at };
-        if exactly(&|_, y| rows(y)) {
-            return face;
-        }
+        |half: &dyn Fn(i32, i32) -> bool| (y0..y1).all(|y| (x0..x1).all(|x| wall(x, y) == half(x, y)));
+    // The first index past `lo` where `along` differs from the corner, strictly inside.
+    let edge = |along: &dyn Fn(i32) -> bool, lo: i32, hi: i32| (lo + 1..hi).find(|&k| along(k) != corner);
+    if let Some(at) = edge(&|y| wall(x0, y), y0, y1)
+        && exactly(&|_, y| (y < at) == corner)
+    {
+        return if corner { Flat::Ceiling(at) } else { Flat::Floor(at) };
     }
-    if let Some(at) = edge(&|x| wall(x, y0), x0, x1) {
-        let face = if wall(x0, y0) { Flat::Left(at) } else { Flat::Right(at) };
-        let cols = |x: i32| if wall(x0, y0) { x < at } else { x >= at };
-        if exactly(&|x, _| cols(x)) {
-            return face;
-        }
+    if let Some(at) = edge(&|x| wall(x, y0), x0, x1)
+        && exactly(&|x, _| (x < at) == corner)
+    {
+        return if corner { Flat::Left(at) } else { Flat::Right(at) };
     }
     Flat::Other
 }
