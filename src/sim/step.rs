@@ -191,10 +191,13 @@ impl ParticleWorld {
     }
 
     fn compact_pass(&mut self) {
-        // Interactors end the tick at rest unless the game moves them again.
-        for (i, m) in self.particles.material.iter().enumerate() {
-            if self.table.get(*m).phase == Phase::Interactor {
-                self.particles.vel[i] = glam::Vec2::ZERO;
+        // Interactors end the tick at rest unless the game moves them again (a pass over every
+        // particle, so only where some are present).
+        if self.present().any(|m| m.phase == Phase::Interactor) {
+            for (i, m) in self.particles.material.iter().enumerate() {
+                if self.table.get(*m).phase == Phase::Interactor {
+                    self.particles.vel[i] = glam::Vec2::ZERO;
+                }
             }
         }
         let dead = compact::compact(&mut self.particles);
