@@ -189,10 +189,11 @@ impl SignedField {
     }
 
     /// `push_out` where the tile of `p` says its walls are one straight face (`Flat`): the
-    /// square at the foot of the perpendicular from `p` is then the nearest wall square, and
-    /// its closest point the one the full search would find (the face's point nearest to `p`
-    /// is unique), so the answer is the same to the bit, without the search (a test compares
-    /// them). Elsewhere, or for a disc wider than the face's margin, `push_out` itself.
+    /// square at the foot of the perpendicular from `p` is then the nearest wall square, its
+    /// closest point the foot itself and the normal the face's axis, without the search. The
+    /// search finds the same point up to f32 rounding: of two squares whose squared distances
+    /// round alike it keeps the first (a normal up to 6e-4 off; a test compares both).
+    /// Elsewhere, or for a disc wider than the face's margin, `push_out` itself.
     pub fn push_out_flat(&self, p: Vec2, radius: f32, tiles: &Tiles) -> Option<PushOut> {
         let q = self.query(p)?;
         let foot = match (q.inside, radius <= FLAT_MARGIN as f32) {

@@ -31,10 +31,10 @@ pub struct SimConfig {
     /// Fraction of a pair's overlap removed per substep (per-pair strength multiplies it).
     /// Explicit Verlet on a hex packing is stable while about 6 stiffness + 12 damping < 4.
     pub stiffness: f32,
-    /// Fraction of the relative normal velocity of a touching pair removed per substep. Below
-    /// the explicit bound on purpose: at 0.1 some 100-layer columns (19 wide) never came to
-    /// rest but kept a steady oscillation of 1e-2 diameters per tick; at 0.08, with the bias
-    /// dead band, every width from 14 to 30 settled.
+    /// Fraction of the relative normal velocity of a touching pair removed per substep. Well
+    /// inside the bound above on purpose: at 0.1 some 100-layer columns (19 wide) never came
+    /// to rest but kept a steady oscillation of 1e-2 diameters per tick; at 0.08, with the bias
+    /// dead band, every width tried from 14 to 30 settled.
     pub pair_damping: f32,
     /// Fraction of the relative tangential velocity of a touching pair removed per substep
     /// (viscosity; damps the shear modes of resting piles).
