@@ -22,6 +22,15 @@ pub struct PushOut {
     pub depth: f32,
 }
 
+impl PushOut {
+    /// How a disc of `radius` whose centre has the nearest wall point `s` moves out; `None`
+    /// when it does not overlap.
+    fn of_disc(s: Surface, radius: f32) -> Option<PushOut> {
+        let depth = radius + s.distance;
+        (depth > 0.0).then_some(PushOut { normal: s.normal, depth })
+    }
+}
+
 /// The nearest point of the wall boundary to a query point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Surface {
@@ -215,9 +224,7 @@ impl SignedField {
             // the square the search settles on: leave that case to the search.
             return self.push_out(p, radius);
         }
-        let s = self.surface(&q, best)?;
-        let depth = radius + s.distance;
-        (depth > 0.0).then_some(PushOut { normal: s.normal, depth })
+        PushOut::of_disc(self.surface(&q, best)?, radius)
     }
 
     /// How to move a disc of `radius` centred at `p` out of the walls; `None` when it is clear
@@ -235,9 +242,7 @@ impl SignedField {
             }
         }
         let best = self.candidates(&q);
-        let s = self.surface(&q, self.verify(&q, best, radius.max(0.0)))?;
-        let depth = radius + s.distance;
-        (depth > 0.0).then_some(PushOut { normal: s.normal, depth })
+        PushOut::of_disc(self.surface(&q, self.verify(&q, best, radius.max(0.0)))?, radius)
     }
 }
 
