@@ -77,6 +77,10 @@ enum Command {
         /// default 1,2 (`--quick`: 2).
         #[arg(long, value_delimiter = ',')]
         threads: Option<Vec<usize>>,
+        /// Particle counts of the dam break and the column (sim), e.g. `--particles 131072`;
+        /// default 32768,131072 (`--quick`: 32768).
+        #[arg(long, value_delimiter = ',')]
+        particles: Option<Vec<usize>>,
     },
     /// Open the stage editor.
     Edit { level: Option<PathBuf> },
@@ -123,7 +127,9 @@ fn main() -> ExitCode {
             let Some((level, table)) = load_level(&level) else { return ExitCode::from(2) };
             render_frame(&level, table, ticks, &out, &size)
         }
-        Command::Bench { what, json, frames, quick, threads } => bench(what, json, frames, quick, threads),
+        Command::Bench { what, json, frames, quick, threads, particles } => {
+            bench(what, json, frames, quick, threads, particles)
+        }
         Command::Edit { .. } => not_yet("edit"),
     }
 }
@@ -252,16 +258,26 @@ fn render_frame(level: &Level, table: MaterialTable, ticks: u64, out: &Path, siz
     }
 }
 
-fn bench(what: BenchTarget, json: bool, frames: u32, quick: bool, threads: Option<Vec<usize>>) -> ExitCode {
+fn bench(
+    what: BenchTarget,
+    json: bool,
+    frames: u32,
+    quick: bool,
+    threads: Option<Vec<usize>>,
+    particles: Option<Vec<usize>>,
+) -> ExitCode {
     let threads = threads.unwrap_or(if quick { vec![2] } else { vec![1, 2] });
     let printed = match what {
         BenchTarget::Sim => {
             let defaults = sim_bench::BenchOpts { threads, ..Default::default() };
-            let opts = if quick {
+            let mut opts = if quick {
                 sim_bench::BenchOpts { sizes: vec![32_768], sweep: false, ..defaults }
             } else {
                 defaults
             };
+            if let Some(sizes) = particles {
+                opts.sizes = sizes;
+            }
             let rows = sim_bench::run(&opts);
             report(&rows, json, || sim_bench::format_table(&rows))
         }

@@ -7,17 +7,16 @@
 //! index permutation only (step.rs, `REORDER_TICKS`), and the contact stages read a compact,
 //! cell-ordered copy of what they need (`Hot` for the distance test of every candidate, `Cold`
 //! for touching pairs), so the three neighbour rows of a particle are contiguous ranges. All of
-//! it is deterministic: a stable sort of integer keys (keys and body copies in parallel chunks,
-//! the counting itself serial in slot order). On more than one thread the serial counting runs
-//! beside the body copy, which is then made in slot order and gathered into cell order: the
-//! same grid, with the sort off the critical path. The reaches and temperatures, which only the
-//! heat and interactor passes read, are gathered only on the substeps that run those
-//! (`GridInput::heat_terms`), and a body is 32 bytes: on 40 ticks of the 32k dam break at two
-//! threads (cachegrind, L2 as the last level) 4 % fewer data references and 7 % fewer misses.
+//! it is deterministic: a stable sort of integer keys (the keys in parallel chunks, the sort in
+//! bands of cells that each place only their own cells' particles, counting_sort.rs), then the
+//! bodies gathered into cell order in parallel chunks. The reaches and temperatures, which only
+//! the heat and interactor passes read, are gathered only on the substeps that run those
+//! (`GridInput::heat_terms`).
 
 use super::config::Parallelism;
+use super::counting_sort::{self, CellOrder};
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable, Phase};
-use super::par::{for_chunks, join};
+use super::par::for_chunks;
 use super::sleep;
 use super::store::Particles;
 use glam::Vec2;
@@ -132,15 +131,12 @@ pub struct Grid {
     /// Per cell, whether it holds an awake particle; empty while nothing sleeps.
     awake: Vec<bool>,
     keys: Vec<u32>,
-    /// The bodies in slot order, copied while the counting sort runs (`build`).
-    by_slot: Vec<Body>,
     scratch: Reorder,
 }
 
-/// What the grid keeps of one particle, in slot order until the sort's permutation gathers it:
-/// 32 bytes (the reach follows from the material, and the temperature is gathered only where a
-/// pass reads it, `fill_sorted`).
-#[derive(Clone, Copy, Default)]
+/// What the grid gathers of one particle (the reach follows from the material, and the
+/// temperature is gathered only where a pass reads it, `fill_sorted`).
+#[derive(Clone, Copy)]
 struct Body {
     cold: Cold,
     pos: Vec2,
@@ -308,34 +304,11 @@ impl Grid {
             }
         });
         let cells = self.gw * self.gh;
-        let (keys, by_slot) = (&self.keys, &mut self.by_slot);
-        let (start, perm, inv) = (&mut self.start, &mut self.perm, &mut self.inv);
-        let bodies = Bodies::new(p, input, keys);
+        let order = CellOrder { start: &mut self.start, perm: &mut self.perm, inv: &mut self.inv };
+        counting_sort::sort(&self.keys, cells, order, input.par);
+        let bodies = Bodies::new(p, input, &self.keys);
         let out = (&mut self.hot, &mut self.cold, &mut self.skey, &mut self.temp);
-        if matches!(input.par, Parallelism::Rayon { .. }) && rayon::current_num_threads() > 1 {
-            // The serial counting sort runs beside a copy of the bodies in slot order (on one
-            // thread while the others copy; it then helps with the copy), which is gathered
-            // into cell order after.
-            join(
-                input.par,
-                || counting_sort(keys, cells, start, perm, inv),
-                || bodies.copy(input.par, by_slot),
-            );
-            let by_slot = &*by_slot;
-            fill_sorted(input, perm, out, &bodies, |i| by_slot[i]);
-        } else {
-            // On one thread the copy would only add a pass over memory: the bodies go straight
-            // into cell order. The same values either way.
-            counting_sort(keys, cells, start, perm, inv);
-            fill_sorted(
-                input,
-                perm,
-                out,
-                &bodies,
-                #[inline(always)]
-                move |i| bodies.at(i),
-            );
-        }
+        fill_sorted(input, &self.perm, out, &bodies);
         self.heat_terms = input.heat_terms;
         if input.reorder {
             self.reorder(p, input.par);
@@ -408,15 +381,9 @@ type SortedOut<'a> = (&'a mut HotLanes, &'a mut Vec<Cold>, &'a mut Vec<u32>, &'a
 type SortedChunk<'c> =
     ((&'c mut [f32], (&'c mut [f32], (&'c mut [f32], &'c mut [f32]))), (&'c mut [Cold], &'c mut [u32]));
 
-/// Fills the bodies in cell order: sorted index k from slot `perm[k]`, whose body `body` gives
-/// (from `bodies`: the reach, and the temperature where the substep reads it).
-fn fill_sorted(
-    input: &GridInput,
-    perm: &[u32],
-    out: SortedOut,
-    bodies: &Bodies,
-    body: impl Fn(usize) -> Body + Sync + Copy,
-) {
+/// Fills the bodies in cell order: sorted index k from slot `perm[k]` (with the reach, and the
+/// temperature where the substep reads it).
+fn fill_sorted(input: &GridInput, perm: &[u32], out: SortedOut, bodies: &Bodies) {
     let (hot, cold, skey, temp) = out;
     let n = perm.len();
     for lane in [&mut hot.x, &mut hot.y, &mut hot.radius, &mut hot.reach] {
@@ -430,9 +397,9 @@ fn fill_sorted(
     let out = (lanes, (cold.as_mut_slice(), skey.as_mut_slice()));
     // Reaches only where a pass reads them (else never-near NaN).
     if input.heat_terms {
-        gather_sorted::<true>(input.par, perm, out, bodies, body);
+        gather_sorted::<true>(input.par, perm, out, bodies);
     } else {
-        gather_sorted::<false>(input.par, perm, out, bodies, body);
+        gather_sorted::<false>(input.par, perm, out, bodies);
     }
     temp.clear();
     if input.heat_terms {
@@ -446,60 +413,23 @@ fn fill_sorted(
     }
 }
 
-/// The gather of `fill_sorted` into the chunks of `out`, with or without the reaches (inlined,
-/// so that the body closure is too).
-#[inline(always)]
-fn gather_sorted<const REACH: bool>(
-    par: Parallelism,
-    perm: &[u32],
-    out: SortedChunk,
-    bodies: &Bodies,
-    body: impl Fn(usize) -> Body + Sync + Copy,
-) {
+/// The gather of `fill_sorted` into the chunks of `out`, with or without the reaches.
+fn gather_sorted<const REACH: bool>(par: Parallelism, perm: &[u32], out: SortedChunk, bodies: &Bodies) {
     for_chunks(par, out, |s, ((x, (y, (radius, reach))), (cold, skey)): SortedChunk| {
         // Every slice cut to the chunk's length: one bounds check on `k` covers them all.
         let n = x.len();
         let (perm, y, radius, reach) = (&perm[s..s + n], &mut y[..n], &mut radius[..n], &mut reach[..n]);
         let (cold, skey) = (&mut cold[..n], &mut skey[..n]);
-        // A copy of `body` of the chunk's own: what it captures can stay in registers (through
-        // the shared closure, every slice's pointer and length were reloaded per particle).
-        let gather = body;
+        // A copy of `bodies` of the chunk's own: its slices can stay in registers (through the
+        // shared reference, every slice's pointer and length were reloaded per particle).
+        let bodies = *bodies;
         for k in 0..n {
-            let b = gather(perm[k] as usize);
+            let b = bodies.at(perm[k] as usize);
             let r = if REACH { bodies.reach(&b.cold) } else { f32::NAN };
             (x[k], y[k], radius[k], reach[k]) = (b.pos.x, b.pos.y, b.radius, r);
             (cold[k], skey[k]) = (b.cold, b.key);
         }
     });
-}
-
-/// The serial part of the build. Counts land one entry up, so that after the prefix sum
-/// `start[c + 1]` is where cell c begins and serves as its cursor: when the scatter is done it
-/// has moved on to where cell c + 1 begins, and `start` is the table of cell starts without a
-/// separate cursor array.
-fn counting_sort(keys: &[u32], cells: usize, start: &mut Vec<u32>, perm: &mut Vec<u32>, inv: &mut Vec<u32>) {
-    let n = keys.len();
-    start.clear();
-    start.resize(cells + 2, 0);
-    for &k in keys {
-        start[k as usize + 2] += 1;
-    }
-    // The running sum stays in a register (adding each entry to the one before it waited on
-    // that store, cell after cell).
-    let mut sum = 0;
-    for x in &mut start[2..] {
-        sum += *x;
-        *x = sum;
-    }
-    perm.resize(n, 0);
-    inv.resize(n, 0);
-    for (i, (&c, inv)) in keys.iter().zip(inv.iter_mut()).enumerate() {
-        let k = start[c as usize + 1];
-        start[c as usize + 1] += 1;
-        perm[k as usize] = i as u32;
-        *inv = k;
-    }
-    start.truncate(cells + 1);
 }
 
 /// What the contact stages read of each particle, computed by slot.
@@ -546,22 +476,6 @@ impl<'a> Bodies<'a> {
         }
     }
 
-    /// The body of one slot from its fields.
-    #[inline(always)]
-    fn body(&self, (mut pos, mut vel, bias): (Vec2, Vec2, f32), flags: u8, mat: u8, key: u32) -> Body {
-        let m = self.mats[mat as usize % MAX_MATERIALS];
-        if m.interactor {
-            // Interactors sweep this tick's move (`vel`) over the substeps.
-            pos -= vel * (1.0 - self.t);
-            vel *= self.inv_substeps;
-        } else if m.rigid {
-            vel = Vec2::ZERO;
-        }
-        let core = m.radius + if m.interactor { bias } else { 0.0 };
-        let asleep = sleep::asleep(flags, self.sleep_after);
-        Body { pos, radius: m.radius + bias, cold: Cold { vel, core, mat, asleep }, key }
-    }
-
     /// The largest radius a body can have: an interactor's own size, else its material's radius
     /// with the largest bias.
     #[inline(always)]
@@ -577,23 +491,18 @@ impl<'a> Bodies<'a> {
         // then one check of `i` covers them all, instead of seven.
         let n = self.keys.len();
         let (pos, vel, bias, flags) = (&self.pos[..n], &self.vel[..n], &self.bias[..n], &self.flags[..n]);
-        let material = &self.material[..n];
-        self.body((pos[i], vel[i], bias[i]), flags[i], material[i].0, self.keys[i])
-    }
-
-    /// Every body in slot order into `out`.
-    fn copy(&self, par: Parallelism, out: &mut Vec<Body>) {
-        out.resize(self.keys.len(), Body::default());
-        for_chunks(par, out.as_mut_slice(), |s, out: &mut [Body]| {
-            // Every input cut to the chunk: its length is the loop's, so no index is checked.
-            let r = s..s + out.len();
-            let (pos, vel, bias) = (&self.pos[r.clone()], &self.vel[r.clone()], &self.bias[r.clone()]);
-            let (flags, material) = (&self.flags[r.clone()], &self.material[r.clone()]);
-            let keys = &self.keys[r];
-            for (k, body) in out.iter_mut().enumerate() {
-                *body = self.body((pos[k], vel[k], bias[k]), flags[k], material[k].0, keys[k]);
-            }
-        });
+        let (mut pos, mut vel, bias, mat) = (pos[i], vel[i], bias[i], self.material[..n][i].0);
+        let m = self.mats[mat as usize % MAX_MATERIALS];
+        if m.interactor {
+            // Interactors sweep this tick's move (`vel`) over the substeps.
+            pos -= vel * (1.0 - self.t);
+            vel *= self.inv_substeps;
+        } else if m.rigid {
+            vel = Vec2::ZERO;
+        }
+        let core = m.radius + if m.interactor { bias } else { 0.0 };
+        let asleep = sleep::asleep(flags[i], self.sleep_after);
+        Body { pos, radius: m.radius + bias, cold: Cold { vel, core, mat, asleep }, key: self.keys[i] }
     }
 }
 
@@ -626,13 +535,14 @@ mod tests {
         }
     }
 
-    /// On more than one thread the bodies are copied in slot order beside the sort and then
-    /// gathered; on one they go straight into cell order. Both must fill the same grid.
+    /// The sort runs in one band of cells per thread (counting_sort.rs), and the bodies are
+    /// gathered in chunks: every thread count must fill the same grid.
     #[test]
-    fn the_copy_beside_the_sort_fills_the_same_grid_as_the_direct_copy() {
-        let mut s = scenes::mixing(4000);
+    fn every_thread_count_fills_the_same_grid() {
+        // Enough particles for two bands (counting_sort.rs) at two threads and more.
+        let mut s = scenes::mixing(20_000);
         s.world.spawn_interactor(glam::vec2(60.0, 40.0), 6.0).expect("room for the interactor");
-        for _ in 0..20 {
+        for _ in 0..10 {
             s.world.step();
         }
         let mut grids = Vec::new();
@@ -645,7 +555,7 @@ mod tests {
             grids.push(format!("{:?}", (&g.hot, &g.cold, &g.skey, &g.temp, &g.perm, &g.inv, &g.start)));
         }
         let g = &s.world.grid;
-        assert!(g.len() > 3000 && g.cold.iter().any(|c| c.mat != g.cold[0].mat), "a mixed grid");
+        assert!(g.len() > 16_384 && g.cold.iter().any(|c| c.mat != g.cold[0].mat), "a mixed grid");
         assert!(g.perm.iter().enumerate().any(|(k, &i)| k != i as usize), "a sort that moves particles");
         assert!(grids[0] == grids[1], "2 threads fill another grid than 1");
         assert!(grids[0] == grids[2], "3 threads fill another grid than 1");

@@ -9,6 +9,7 @@ mod blast;
 mod compact;
 pub mod config;
 mod contact;
+mod counting_sort;
 pub mod events;
 mod grid;
 mod halfshell;

@@ -74,16 +74,14 @@ pub fn for_blocks<S: Split, F: Fn(usize, S) + Sync>(par: Parallelism, block: usi
     }
 }
 
-/// Runs `a` and `b`: side by side on rayon, one after the other when serial. (Each writes only
-/// its own data, so the order changes nothing.)
-pub fn join<A: FnOnce() + Send, B: FnOnce() + Send>(par: Parallelism, a: A, b: B) {
+/// Calls `f` on every item: on rayon, the items shared among the threads. (For a few items of
+/// uneven work that each write only their own data, such as the bands of counting_sort.rs.)
+pub fn for_each<T: Send, F: Fn(&mut T) + Sync>(par: Parallelism, items: &mut [T], f: F) {
     match par {
-        Parallelism::Serial => {
-            a();
-            b();
-        }
+        Parallelism::Serial => items.iter_mut().for_each(f),
         Parallelism::Rayon { .. } => {
-            rayon::join(a, b);
+            use rayon::prelude::*;
+            items.par_iter_mut().with_max_len(1).for_each(|x| f(x));
         }
     }
 }
