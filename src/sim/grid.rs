@@ -194,7 +194,8 @@ fn permute<T: Copy + Send + Sync + Default>(
     perm: &[u32],
     spare: &mut Vec<T>,
 ) {
-    spare.clear();
+    // Every entry is written below: a spare of the right length (as it usually is, from the
+    // last reorder) is not cleared first, which was one more pass over memory per array.
     spare.resize(data.len(), T::default());
     let src: &[T] = data;
     for_chunks(par, spare.as_mut_slice(), |s, out: &mut [T]| {
@@ -319,10 +320,11 @@ impl Grid {
     /// Which cells hold an awake particle (a gather over each cell's sorted range), while any
     /// particle sleeps.
     fn mark_awake_cells(&mut self, input: &GridInput) {
-        self.awake.clear();
         if input.sleepers == 0 {
+            self.awake.clear();
             return;
         }
+        // (Every entry is written below: no clearing first.)
         self.awake.resize(self.gw * self.gh, false);
         let (start, cold) = (&self.start, &self.cold);
         for_chunks(input.par, self.awake.as_mut_slice(), |s, out: &mut [bool]| {
@@ -348,9 +350,8 @@ impl Grid {
         // The cells move with the particles (`fill_bodies` gathers them by slot).
         permute(par, &mut self.keys, perm, &mut s.u32s);
         permute(par, &mut p.material, perm, &mut s.mats);
-        for (i, &h) in p.handle.iter().enumerate() {
-            p.handles.set_slot(h, i);
-        }
+        // Slot i moved to sorted index inv[i].
+        p.handles.remap(&self.inv, par);
         for_chunks(
             par,
             (self.perm.as_mut_slice(), self.inv.as_mut_slice()),

@@ -4,7 +4,9 @@
 //! with an intrusive free list) let entities refer to particles across reorders and deletions.
 //! Capacity is fixed at creation: spawning beyond it is refused, never a reallocation.
 
+use super::config::Parallelism;
 use super::material::MaterialId;
+use super::par::for_chunks;
 use glam::Vec2;
 use std::mem::size_of;
 
@@ -95,6 +97,16 @@ impl Handles {
 
     pub(crate) fn set_slot(&mut self, index: u32, slot: usize) {
         self.entries[index as usize].slot = slot as u32;
+    }
+
+    /// Repoints every live handle after the particles moved from slot i to slot `to[i]` (a
+    /// gather over the entries, in parallel chunks).
+    pub(crate) fn remap(&mut self, to: &[u32], par: Parallelism) {
+        for_chunks(par, self.entries.as_mut_slice(), |_, entries: &mut [Entry]| {
+            for e in entries.iter_mut().filter(|e| e.slot & FREE == 0) {
+                e.slot = to[e.slot as usize];
+            }
+        });
     }
 
     pub(crate) fn handle_of_index(&self, index: u32) -> Handle {
