@@ -149,3 +149,23 @@ fn render_frame_writes_a_png_of_the_level() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("WIDTHxHEIGHT"));
 }
+
+#[test]
+fn bench_sim_runs_the_particle_counts_asked_for() {
+    let out = magmaflow(&["bench", "sim", "--quick", "--threads", "1", "--particles", "1500,2500", "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).expect("a JSON array");
+    let sizes = |scene: &str| -> Vec<u64> {
+        let rows = rows.as_array().expect("an array").iter().filter(|r| r["scene"] == scene);
+        rows.map(|r| r["particles"].as_u64().expect("a count")).collect()
+    };
+    // The scenes are built to about the size asked (the dam break's block rounds up a little).
+    for scene in ["dam_break", "column"] {
+        let got = sizes(scene);
+        assert_eq!(got.len(), 2, "{scene}: {got:?}");
+        for (n, want) in got.iter().zip([1500u64, 2500]) {
+            assert!(n.abs_diff(want) * 20 < want, "{scene}: {n} particles for {want}");
+        }
+    }
+    assert!(rows.as_array().unwrap().iter().all(|r| r["threads"] == 1));
+}

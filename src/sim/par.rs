@@ -81,7 +81,7 @@ pub fn for_each<T: Send, F: Fn(&mut T) + Sync>(par: Parallelism, items: &mut [T]
         Parallelism::Serial => items.iter_mut().for_each(f),
         Parallelism::Rayon { .. } => {
             use rayon::prelude::*;
-            items.par_iter_mut().with_max_len(1).for_each(|x| f(x));
+            items.par_iter_mut().with_max_len(1).for_each(&f);
         }
     }
 }
