@@ -374,14 +374,24 @@ impl<'a> Law<'a> {
         true
     }
 
-    /// `clear_of_walls` of four positions by their tiles alone: true when all four are clear
-    /// (a position near a wall takes the one-by-one path, which also reads its pixel).
+    /// `clear_of_walls` of four positions: true when all four are clear. First by their tiles
+    /// at once; where a tile near a wall does not clear them, by each one's own pixel. (Most of
+    /// a fluid in a tile by a wall is clear of it, and such groups used to take the one-by-one
+    /// path, which gives the same bits at several times the cost: cachegrind on
+    /// `bench sim --quick --threads 1 --particles 8192`, 712 M -> 649 M instructions here.)
     #[inline(always)]
     fn clear4(&self, to: Xy<Vec4>, radius: f32) -> bool {
         let (zero, size) = (Vec4::ZERO, Xy::<Vec4>::splat(self.size));
         // As `pixel` tests it: inside the map, NaN outside.
         let inside = to.x.cmpge(zero) & to.y.cmpge(zero) & to.x.cmplt(size.x) & to.y.cmplt(size.y);
-        inside.all() && self.tiles.clear4(to.x, to.y, radius + 1.5)
+        if !inside.all() {
+            return false;
+        }
+        self.tiles.clear4(to.x, to.y, radius + 1.5)
+            || (0..4).all(|k| {
+                let x = Vec2::new(to.x[k], to.y[k]);
+                clear_of_walls(self.field, self.tiles, self.size, x, radius)
+            })
     }
 }
 
