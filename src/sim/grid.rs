@@ -347,7 +347,7 @@ impl Grid {
         permute(par, &mut p.impact, perm, &mut s.f);
         permute(par, &mut p.flags, perm, &mut s.u8s);
         permute(par, &mut p.handle, perm, &mut s.u32s);
-        // The cells move with the particles (`fill_bodies` gathers them by slot).
+        // The cells move with the particles (`fill_sorted` gathers them by slot).
         permute(par, &mut self.keys, perm, &mut s.u32s);
         permute(par, &mut p.material, perm, &mut s.mats);
         // Slot i moved to sorted index inv[i].
