@@ -12,7 +12,7 @@
 //! "Maintaining the incompressibility of liquid"), and stays put within a dead band of it.
 //!
 //! Four consecutive particles of one free material, awake and clear of walls after the move (a
-//! fluid away from walls: 96 % of the groups of the 32k dam break) take one set of vector
+//! fluid not touching a wall: 98 % of the groups of the 32k dam break) take one set of vector
 //! operations; the others go one by one through the same generic law (lanes.rs), so both paths
 //! give the same bits (a test compares them). Cachegrind on 40 ticks of that dam break: 618 M ->
 //! 410 M instructions in this stage.
