@@ -37,8 +37,9 @@ pub struct ContactParams {
 pub struct Contacts {
     /// Each particle's sums, complete once both rounds of blocks have run (halfshell.rs).
     pub(crate) sums: Vec<ContactSums>,
-    /// `pairs[a][b]`: the force constants of material a against b.
-    pairs: Vec<PairRow>,
+    /// `pairs[a][b]`: the force constants of material a against b (a row for every id, so a
+    /// particle's row is looked up unchecked; the table's materials fill theirs).
+    pairs: Box<[PairRow; MAX_MATERIALS]>,
 }
 
 /// Sixteen unit directions for coincident pairs.
@@ -133,18 +134,26 @@ struct Law {
 /// `rel_n`). Sleepers are looked at only while something sleeps (`SLEEP`). Only near
 /// candidates come here (near4.rs filters them, four at a time, and gives their distance and
 /// direction), so a pair that does not touch never reads its cold half.
+///
+/// # Safety
+///
+/// `j < cold.len() <= radius.len()` (`PairKernel::pair`).
 #[inline(always)]
-fn pair<'g, const HEAT: bool, const SLEEP: bool>(
+unsafe fn pair<'g, const HEAT: bool, const SLEEP: bool>(
     me: &Me,
     law: Law,
     j: usize,
     geo: PairGeometry,
     (radius, cold): (&'g [f32], &'g [Cold]),
 ) -> Option<PairHit> {
+    debug_assert!(j < cold.len() && cold.len() <= radius.len());
     // The distance test's cut is the sum of radii, or with heat of reaches (then the radii are
     // read here).
-    let (touch, cut) = if HEAT { (me.hot.radius + radius[j], geo.cut) } else { (geo.cut, geo.cut) };
-    let c = &cold[j];
+    // SAFETY: j < cold.len() <= radius.len() (the contract).
+    let (touch, cut) =
+        if HEAT { (me.hot.radius + unsafe { radius.get_unchecked(j) }, geo.cut) } else { (geo.cut, geo.cut) };
+    // SAFETY: as above.
+    let c = unsafe { cold.get_unchecked(j) };
     // Two sleepers stay put: no force between them (with heat, only the conductance counts,
     // for the heat stage's rate clamp).
     let both_asleep = SLEEP && me.cold.asleep && c.asleep;
@@ -247,7 +256,7 @@ fn deeper(a: f32, b: f32) -> f32 {
 /// touched materials (`TOUCHED`) and sleepers (`SLEEP`) only where the substep needs them.
 struct Kernel<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> {
     grid: &'g Grid,
-    pairs: &'g [PairRow],
+    pairs: &'g [PairRow; MAX_MATERIALS],
     law: Law,
 }
 
@@ -265,7 +274,7 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
     #[inline(always)]
     fn me(&self, hot: &HotView, k: usize) -> Me<'g> {
         let cold = self.grid.cold[k];
-        Me { index: k as u32, hot: hot.get(k), cold, row: &self.pairs[cold.mat as usize] }
+        Me { index: k as u32, hot: hot.get(k), cold, row: &self.pairs[cold.mat as usize % MAX_MATERIALS] }
     }
 
     #[inline(always)]
@@ -280,9 +289,11 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
         SLEEP && me.cold.asleep && !HEAT
     }
 
+    /// (The grid's radius lane is `HOT_PAD` longer than its cold array.)
     #[inline(always)]
-    fn pair(&self, me: &Me<'g>, j: usize, geo: PairGeometry) -> Option<PairHit> {
-        pair::<HEAT, SLEEP>(me, self.law, j, geo, (&self.grid.hot.radius, &self.grid.cold))
+    unsafe fn pair(&self, me: &Me<'g>, j: usize, geo: PairGeometry) -> Option<PairHit> {
+        // SAFETY: j < the grid's length (the caller's contract), its cold array's.
+        unsafe { pair::<HEAT, SLEEP>(me, self.law, j, geo, (&self.grid.hot.radius, &self.grid.cold)) }
     }
 
     #[inline(always)]
@@ -348,8 +359,7 @@ impl Contacts {
 
     fn fill_pairs(&mut self, t: &MaterialTable, p: &ContactParams) {
         let n = t.len();
-        self.pairs.resize(n, [PairCoeff::default(); MAX_MATERIALS]);
-        for (a, row) in self.pairs.iter_mut().enumerate() {
+        for (a, row) in self.pairs.iter_mut().enumerate().take(n) {
             for (b, pc) in row.iter_mut().enumerate().take(n) {
                 let (ida, idb) = (MaterialId(a as u8), MaterialId(b as u8));
                 *pc = PairCoeff {

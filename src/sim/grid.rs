@@ -69,20 +69,33 @@ impl HotLanes {
     }
 }
 
-/// `HotLanes` as the pair loops read them (`HotLanes::view`).
+/// `HotLanes` as the pair loops read them (`HotLanes::view`): four lanes of one length, which
+/// the distance test relies on (near4.rs reads them unchecked), so only `view` makes one.
 #[derive(Clone, Copy)]
 pub struct HotView<'g> {
-    pub x: &'g [f32],
-    pub y: &'g [f32],
-    pub radius: &'g [f32],
-    pub reach: &'g [f32],
+    x: &'g [f32],
+    y: &'g [f32],
+    radius: &'g [f32],
+    reach: &'g [f32],
 }
 
-impl HotView<'_> {
+impl<'g> HotView<'g> {
     /// The `Hot` of sorted index `k`.
     #[inline(always)]
     pub fn get(&self, k: usize) -> Hot {
         Hot { x: self.x[k], y: self.y[k], radius: self.radius[k], reach: self.reach[k] }
+    }
+
+    /// The length of every lane (the particles and the padding after them).
+    #[inline(always)]
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// The x, y and radius (or, `by_reach`, reach) lanes, all `len()` long.
+    #[inline(always)]
+    pub fn lanes(&self, by_reach: bool) -> [&'g [f32]; 3] {
+        [self.x, self.y, if by_reach { self.reach } else { self.radius }]
     }
 }
 
@@ -152,6 +165,9 @@ pub struct Cell {
     /// One past the cell's last sorted index.
     pub end: usize,
     /// The row above, its own row and the row below: three cells each, as sorted-index ranges.
+    /// They follow one another and lie inside the grid, `rows[0].0 <= rows[0].1 <= rows[1].0 <=
+    /// ... <= rows[2].1 <= len()` (the cell starts are a prefix sum of counts ending at the
+    /// particle count, `Grid::build`): the pair loops index by them unchecked (halfshell.rs).
     pub rows: [(usize, usize); 3],
     /// No awake particle in the 3x3 cells (false while nothing sleeps).
     pub dormant: bool,
@@ -207,7 +223,7 @@ fn permute<T: Copy + Send + Sync + Default>(
 }
 
 /// Entries past the last particle in `Grid::hot`: NaN everywhere, so never within any cut.
-const HOT_PAD: usize = 3;
+pub(super) const HOT_PAD: usize = 3;
 
 /// The largest contact radius (material radius + bias) of any particle that is not an
 /// interactor (those size themselves through their own list). On a substep without heat the
@@ -307,6 +323,7 @@ impl Grid {
         let cells = self.gw * self.gh;
         let order = CellOrder { start: &mut self.start, perm: &mut self.perm, inv: &mut self.inv };
         counting_sort::sort(&self.keys, cells, order, input.par);
+        debug_assert!(self.start.windows(2).all(|w| w[0] <= w[1]) && self.start[cells] as usize == n);
         let bodies = Bodies::new(p, input, &self.keys);
         let out = (&mut self.hot, &mut self.cold, &mut self.skey, &mut self.temp);
         fill_sorted(input, &self.perm, out, &bodies);

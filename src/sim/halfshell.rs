@@ -9,7 +9,7 @@
 //! bits.
 
 use super::config::Parallelism;
-use super::grid::{Cell, Grid, Hot, HotView};
+use super::grid::{Cell, Grid, HOT_PAD, Hot, HotView};
 use super::near4::{Near4, PairGeometry, Probe};
 use super::par::for_blocks;
 
@@ -44,7 +44,12 @@ pub trait PairKernel: Sync {
     fn rests(&self, me: &Self::Me) -> bool;
     /// The pair of `me` with the near candidate of sorted index `j` (the pair's geometry
     /// given); `None` if they do not interact.
-    fn pair(&self, me: &Self::Me, j: usize, geo: PairGeometry) -> Option<Self::Hit>;
+    ///
+    /// # Safety
+    ///
+    /// `j` is a sorted index of the grid the pairs are run on (`j < grid.len()`), so the
+    /// kernel may read the candidate's entries unchecked (`visit` checks no index).
+    unsafe fn pair(&self, me: &Self::Me, j: usize, geo: PairGeometry) -> Option<Self::Hit>;
     /// Adds the hit to `me`'s side.
     fn mine(&self, me: &Self::Me, acc: &mut Self::Acc, hit: &Self::Hit);
     /// Adds the hit to the other side (the reaction).
@@ -55,10 +60,22 @@ pub trait PairKernel: Sync {
     fn finish(&self, k: usize, acc: &Self::Acc) -> Self::Out;
 }
 
+/// The lanes of a group of four that lie before the range's end, by how many do (at most 4).
+const VALID: [u32; 5] = [0b0000, 0b0001, 0b0011, 0b0111, 0b1111];
+
 /// Visits the pairs of `lo..hi` with `me`; with `SYM` the other side (inside the block whose
 /// accumulators `out` start at sorted index `s`) gets its share too.
+///
+/// No index is checked here: per group and per hit, the checks were a tenth of the loops'
+/// instructions, and checking each range instead cost more than that (most ranges hold one
+/// group). The ranges come from the grid's cells, which lie inside the grid (`Cell`).
+///
+/// # Safety
+///
+/// `hi <= g.len()` for the grid `hot` is the view of (its lanes hold `HOT_PAD` entries more),
+/// and with `SYM`, `s <= lo` and `hi <= s + out.len()`.
 #[inline(always)]
-fn visit<K: PairKernel, const SYM: bool>(
+unsafe fn visit<K: PairKernel, const SYM: bool>(
     kernel: &K,
     hot: &HotView,
     (me, probe): (&K::Me, &Probe),
@@ -67,23 +84,28 @@ fn visit<K: PairKernel, const SYM: bool>(
     out: &mut [K::Acc],
     s: usize,
 ) {
+    debug_assert!(lo >= hi || hi + HOT_PAD <= hot.len());
+    debug_assert!(!SYM || lo >= hi || (s <= lo && hi <= s + out.len()));
     // Four candidates per distance test (near4.rs); the grid pads `hot` with never-near
     // entries, so a group may run past `hi` and the mask drops what lies beyond.
     let mut j = lo;
     while j < hi {
-        let valid = (1u32 << (hi - j).min(4)) - 1;
-        let near = Near4::test(probe, hot, j, K::BY_REACH);
-        let mut bits = near.bits & valid;
+        // SAFETY: j + 4 <= hi + HOT_PAD <= hot.len() (the contract).
+        let near = unsafe { Near4::test(probe, hot, j, K::BY_REACH) };
+        let mut bits = near.bits & VALID[(hi - j).min(4)];
         if bits != 0 {
             let geo = near.geometry(K::NORMALS);
             while bits != 0 {
                 let lane = bits.trailing_zeros() as usize;
                 bits &= bits - 1;
+                // The mask keeps only lanes before `hi`.
                 let k = j + lane;
-                if let Some(hit) = kernel.pair(me, k, geo.lane(lane)) {
+                // SAFETY: k < hi <= the grid's length (the contract).
+                if let Some(hit) = unsafe { kernel.pair(me, k, geo.lane(lane)) } {
                     kernel.mine(me, mine, &hit);
                     if SYM {
-                        kernel.theirs(me, &mut out[k - s], &hit);
+                        // SAFETY: s <= lo <= k < hi <= s + out.len() (the contract).
+                        kernel.theirs(me, unsafe { out.get_unchecked_mut(k - s) }, &hit);
                     }
                 }
             }
@@ -222,17 +244,24 @@ fn visit_particle<K: PairKernel, const INSIDE: bool>(
     let me = (&me, &Probe::new(kernel.hot(&me), K::BY_REACH));
     let [up, left, right, down] = cell.ranges(k);
     let mut mine = K::Acc::default();
-    if INSIDE {
-        visit::<K, true>(kernel, hot, me, right, &mut mine, sums, s);
-        visit::<K, true>(kernel, hot, me, down, &mut mine, sums, s);
-    } else {
-        // Lower indices of this block were paired with `k` when they were `me`.
-        visit::<K, false>(kernel, hot, me, (up.0, up.1.min(before)), &mut mine, sums, s);
-        visit::<K, false>(kernel, hot, me, (left.0, left.1.min(before)), &mut mine, sums, s);
-        visit::<K, true>(kernel, hot, me, (right.0, right.1.min(past)), &mut mine, sums, s);
-        visit::<K, false>(kernel, hot, me, (right.0.max(past), right.1), &mut mine, sums, s);
-        visit::<K, true>(kernel, hot, me, (down.0, down.1.min(past)), &mut mine, sums, s);
-        visit::<K, false>(kernel, hot, me, (down.0.max(past), down.1), &mut mine, sums, s);
+    // SAFETY (every `visit`): the cell's ranges lie inside the grid (`Cell::rows`), and
+    // `sums` holds the sums of s..past, with s <= k < e <= past (`visit_block_in`). The own
+    // row right of `k` and the row below start after k; inside, they end at or before past
+    // (`up.0 >= before && down.1 <= past`, and the rows follow one another); at the edge,
+    // the ranges with the other side's share are clipped to past.
+    unsafe {
+        if INSIDE {
+            visit::<K, true>(kernel, hot, me, right, &mut mine, sums, s);
+            visit::<K, true>(kernel, hot, me, down, &mut mine, sums, s);
+        } else {
+            // Lower indices of this block were paired with `k` when they were `me`.
+            visit::<K, false>(kernel, hot, me, (up.0, up.1.min(before)), &mut mine, sums, s);
+            visit::<K, false>(kernel, hot, me, (left.0, left.1.min(before)), &mut mine, sums, s);
+            visit::<K, true>(kernel, hot, me, (right.0, right.1.min(past)), &mut mine, sums, s);
+            visit::<K, false>(kernel, hot, me, (right.0.max(past), right.1), &mut mine, sums, s);
+            visit::<K, true>(kernel, hot, me, (down.0, down.1.min(past)), &mut mine, sums, s);
+            visit::<K, false>(kernel, hot, me, (down.0.max(past), down.1), &mut mine, sums, s);
+        }
     }
     kernel.merge(&mut sums[k - s], mine);
 }
@@ -280,7 +309,7 @@ mod tests {
         fn rests(&self, _: &Hot) -> bool {
             false
         }
-        fn pair(&self, _: &Hot, _: usize, _: PairGeometry) -> Option<()> {
+        unsafe fn pair(&self, _: &Hot, _: usize, _: PairGeometry) -> Option<()> {
             Some(())
         }
         fn mine(&self, _: &Hot, acc: &mut u32, _: &()) {

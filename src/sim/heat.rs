@@ -97,7 +97,7 @@ impl<'g> PairKernel for Exchange<'g> {
     }
 
     #[inline(always)]
-    fn pair(&self, me: &Me<'g>, j: usize, geo: PairGeometry) -> Option<f32> {
+    unsafe fn pair(&self, me: &Me<'g>, j: usize, geo: PairGeometry) -> Option<f32> {
         // The sum of reaches: the cut of the distance test (`BY_REACH`).
         let reach = geo.cut;
         let kappa = me.kappa[self.grid.cold[j].mat as usize % MAX_MATERIALS];

@@ -73,14 +73,22 @@ impl Probe {
 
 impl Near4 {
     /// Tests the four candidates from index `j` against `me` (radii, or reaches with
-    /// `by_reach`, as `me` was made).
+    /// `by_reach`, as `me` was made). Unchecked, because the pair loops check a whole range of
+    /// candidates once (halfshell.rs): a bounds check per group was three of its instructions.
+    ///
+    /// # Safety
+    ///
+    /// `j + 4 <= c.len()`.
     #[inline(always)]
-    pub fn test(me: &Probe, c: &HotView, j: usize, by_reach: bool) -> Self {
-        let lanes = |a: &[f32]| Vec4::from_slice(&a[j..j + 4]);
-        let dx = me.x - lanes(c.x);
-        let dy = me.y - lanes(c.y);
+    pub unsafe fn test(me: &Probe, c: &HotView, j: usize, by_reach: bool) -> Self {
+        debug_assert!(j + 4 <= c.len());
+        let [x, y, size] = c.lanes(by_reach);
+        // SAFETY: j + 4 <= c.len() (the caller's contract), the length of every lane (`lanes`).
+        let lanes = |a: &[f32]| Vec4::from_slice(unsafe { a.get_unchecked(j..j + 4) });
+        let dx = me.x - lanes(x);
+        let dy = me.y - lanes(y);
         let d2 = dx * dx + dy * dy;
-        let cut = me.size + lanes(if by_reach { c.reach } else { c.radius });
+        let cut = me.size + lanes(size);
         Self { bits: d2.cmplt(cut * cut).bitmask(), dx, dy, d2, cut }
     }
 
@@ -114,7 +122,11 @@ mod tests {
 
     /// `Near4::test` of `group` against `me`.
     fn test(me: &Hot, group: &[Hot; 4], by_reach: bool) -> Near4 {
-        Near4::test(&Probe::new(me, by_reach), &lanes(group).view(), 0, by_reach)
+        let lanes = lanes(group);
+        let view = lanes.view();
+        assert_eq!(view.len(), 7);
+        // SAFETY: 0 + 4 <= 7, the length of every lane.
+        unsafe { Near4::test(&Probe::new(me, by_reach), &view, 0, by_reach) }
     }
 
     /// The scalar forms the pair laws used before (the reference).
