@@ -8,6 +8,11 @@ use super::store::{Particles, flag};
 /// Removes every particle flagged `DEAD`; returns how many.
 pub fn compact(p: &mut Particles) -> usize {
     let dead = |p: &Particles, i: usize| p.flags[i] & flag::DEAD != 0;
+    // Most ticks delete nothing: one branch-free pass over the flags (vector code) says so
+    // faster than the loop below, which branches on every particle.
+    if !p.flags.iter().fold(false, |any, &f| any | (f & flag::DEAD != 0)) {
+        return 0;
+    }
     let (mut i, mut end, before) = (0, p.len(), p.len());
     while i < end {
         if !dead(p, i) {

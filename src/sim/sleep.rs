@@ -25,6 +25,7 @@ use super::material::{MAX_MATERIALS, MaterialTable, Phase};
 use super::par::for_chunks;
 use super::store::{Particles, flag};
 use glam::Vec2;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Whether `flags` say asleep, with sleeping after `after` still ticks (0: never).
 #[inline]
@@ -75,7 +76,11 @@ pub fn count_rest(p: &mut Particles, may_sleep: &[bool; MAX_MATERIALS], rp: &Res
     let after = rp.sleep_after.min(flag::REST_MAX);
     let mats = &p.material;
     let data = (p.flags.as_mut_slice(), p.vel.as_mut_slice());
+    // Each chunk counts its sleepers as it goes (a sum of integers: the same in any order);
+    // a serial count over every particle afterwards cost as much as the parallel pass.
+    let sleepers = AtomicUsize::new(0);
     for_chunks(rp.par, data, |s, (flags, vel): (&mut [u8], &mut [Vec2])| {
+        let mut asleep_here = 0;
         for (k, (f, v)) in flags.iter_mut().zip(vel.iter_mut()).enumerate() {
             let rest = flag::rest(*f);
             if !may_sleep[mats[s + k].index() % MAX_MATERIALS] || *f & flag::DEAD != 0 {
@@ -90,9 +95,11 @@ pub fn count_rest(p: &mut Particles, may_sleep: &[bool; MAX_MATERIALS], rp: &Res
             } else {
                 *f = woken(*f);
             }
+            asleep_here += asleep(*f, after) as usize;
         }
+        sleepers.fetch_add(asleep_here, Ordering::Relaxed);
     });
-    p.flags.iter().filter(|&&f| asleep(f, after)).count()
+    sleepers.into_inner()
 }
 
 /// Wakes every particle (after a change the sleepers cannot see, such as new walls).

@@ -87,7 +87,15 @@ impl ParticleWorld {
             return false;
         }
         // Any temperature unlike the first non-interactor's is a spread (one pass that stops
-        // early, instead of a min/max over every particle).
+        // early, instead of a min/max over every particle). A scene at one temperature has
+        // none, and finds out in a branch-free pass over the temperatures, in vector code
+        // (the pass below branches per particle and stops only at a spread).
+        let temps = &self.particles.temperature;
+        if let Some(&t0) = temps.first()
+            && temps.chunks(256).all(|c| c.iter().fold(true, |same, &t| same & (t == t0)))
+        {
+            return false;
+        }
         let mut interactor = [false; MAX_MATERIALS];
         for (id, m) in self.table.iter() {
             interactor[id.index()] = m.phase == Phase::Interactor;
