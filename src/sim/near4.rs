@@ -73,8 +73,9 @@ impl Probe {
 
 impl Near4 {
     /// Tests the four candidates from index `j` against `me` (radii, or reaches with
-    /// `by_reach`, as `me` was made). Unchecked, because the pair loops check a whole range of
-    /// candidates once (halfshell.rs): a bounds check per group was three of its instructions.
+    /// `by_reach`, as `me` was made). Unchecked: the pair loops' candidates lie inside the grid
+    /// by construction (halfshell.rs, `visit`), and a bounds check per group was three of its
+    /// instructions.
     ///
     /// # Safety
     ///
