@@ -11,4 +11,5 @@ pub mod game;
 pub mod input;
 pub mod level;
 pub mod render;
+pub mod replay;
 pub mod sim;

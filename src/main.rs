@@ -6,6 +6,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod cli;
+
 use magmaflow::app::SceneBuilder;
 use magmaflow::field::bench as field_bench;
 use magmaflow::game::Game;
@@ -35,22 +37,31 @@ enum Command {
         /// Run without a window or GPU and print a summary.
         #[arg(long)]
         headless: bool,
-        /// Ticks to run headless (60 per second).
-        #[arg(long, default_value_t = 600)]
-        ticks: u64,
+        /// Ticks to run headless (60 per second; default 600, or the input script's length).
+        #[arg(long, requires = "headless")]
+        ticks: Option<u64>,
+        /// Headless: play this input script (RON; see `src/replay/script.rs`).
+        #[arg(long, value_name = "SCRIPT", requires = "headless")]
+        inputs: Option<PathBuf>,
+        /// Record what is played as a replay (written to FILE.part as it goes).
+        #[arg(long, value_name = "FILE")]
+        record: Option<PathBuf>,
         /// Headless: print the final state as one JSON object.
-        #[arg(long)]
+        #[arg(long, requires = "headless")]
         stats_json: bool,
+        /// Headless: write the stats object as a JSON line every `--every` ticks.
+        #[arg(long, value_name = "FILE", requires = "headless")]
+        trace: Option<PathBuf>,
+        /// Ticks between `--trace` lines.
+        #[arg(long, default_value_t = 60)]
+        every: u64,
         /// Windowed: exit after this many frames (for smoke tests).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "headless")]
         frames: Option<u64>,
     },
-    /// Replay recorded inputs headless and verify checkpoint hashes.
-    Replay {
-        file: PathBuf,
-        #[arg(long)]
-        verify: bool,
-    },
+    /// Replay recorded inputs headless: verify, sync-test, trace, render, snapshot; or run a
+    /// folder of regression cases.
+    Replay(cli::replay::ReplayArgs),
     /// Step a level headless and render one frame to a PNG.
     RenderFrame {
         level: PathBuf,
@@ -101,12 +112,13 @@ enum BenchTarget {
 fn main() -> ExitCode {
     init_logging();
     match Cli::parse().command {
-        Command::Play { level, headless, ticks, stats_json, frames } => {
+        Command::Play { level, headless, ticks, inputs, record, stats_json, trace, every, frames } => {
             let Some((level, table)) = load_level(&level) else { return ExitCode::from(2) };
             if headless {
-                play_headless(&level, table, ticks, stats_json)
+                let opts = cli::play::HeadlessOpts { ticks, inputs, record, stats_json, trace, every };
+                cli::play::run(&level, table, opts)
             } else {
-                play_window(level, table, frames)
+                play_window(level, table, frames, record)
             }
         }
         Command::CheckLevel { file } => match load_level(&file) {
@@ -122,7 +134,10 @@ fn main() -> ExitCode {
             }
             None => ExitCode::from(2),
         },
-        Command::Replay { .. } => not_yet("replay"),
+        Command::Replay(args) => match materials() {
+            Some(table) => cli::replay::run(args, table),
+            None => ExitCode::from(2),
+        },
         Command::RenderFrame { level, ticks, out, size } => {
             let Some((level, table)) = load_level(&level) else { return ExitCode::from(2) };
             render_frame(&level, table, ticks, &out, &size)
@@ -180,29 +195,6 @@ fn load_level(path: &Path) -> Option<(Level, MaterialTable)> {
             None
         }
     }
-}
-
-fn play_headless(level: &Level, table: MaterialTable, ticks: u64, stats_json: bool) -> ExitCode {
-    let mut game = Game::new(level, table);
-    for _ in 0..ticks {
-        game.step(InputFrame::NEUTRAL);
-    }
-    let stats = game.stats();
-    if stats_json {
-        match serde_json::to_string(&stats) {
-            Ok(json) => println!("{json}"),
-            Err(e) => {
-                eprintln!("cannot encode stats: {e}");
-                return ExitCode::FAILURE;
-            }
-        }
-    } else {
-        println!(
-            "{}: {} ticks, state hash {}, {} particles, {} non-finite values",
-            level.source, stats.tick, stats.state_hash, stats.particles.total, stats.nonfinite
-        );
-    }
-    ExitCode::SUCCESS
 }
 
 /// Frames drawn before the one `render-frame` writes (the window has had them too).
@@ -351,8 +343,13 @@ fn parse_size(text: &str) -> Option<[u32; 2]> {
     Some([w.trim().parse().ok()?, h.trim().parse().ok()?])
 }
 
-fn play_window(level: Level, materials: MaterialTable, frames: Option<u64>) -> ExitCode {
-    match magmaflow::app::run(magmaflow::app::PlayOptions { level, materials, max_frames: frames }) {
+fn play_window(
+    level: Level,
+    materials: MaterialTable,
+    frames: Option<u64>,
+    record: Option<PathBuf>,
+) -> ExitCode {
+    match magmaflow::app::run(magmaflow::app::PlayOptions { level, materials, max_frames: frames, record }) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("magmaflow play: {e}");

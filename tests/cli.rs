@@ -169,3 +169,147 @@ fn bench_sim_runs_the_particle_counts_asked_for() {
     }
     assert!(rows.as_array().unwrap().iter().all(|r| r["threads"] == 1));
 }
+
+/// A scratch folder for one test.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("magmaflow-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Records `tests/replays/01_fly_the_cave.inputs.ron` on level 1 into `dir/fly.replay`.
+fn record_fly(dir: &std::path::Path) -> String {
+    let replay = dir.join("fly.replay").display().to_string();
+    let out = magmaflow(&[
+        "play",
+        "--headless",
+        "--inputs",
+        "tests/replays/01_fly_the_cave.inputs.ron",
+        "--ticks",
+        "300",
+        "--record",
+        &replay,
+        "levels/01_water_cave.ron",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stderr(&out).contains("ticks per second"), "play reports its real-time factor: {}", stderr(&out));
+    replay
+}
+
+#[test]
+fn a_recorded_replay_verifies_and_a_changed_hash_is_named() {
+    let dir = scratch("verify");
+    let replay = record_fly(&dir);
+    let text = std::fs::read_to_string(&replay).unwrap();
+    assert_eq!(text.lines().filter(|l| l.starts_with("h ")).count(), 5, "a checkpoint every 60 frames:\n{text}");
+    assert!(text.lines().last().unwrap().starts_with("end 300 "), "{text}");
+    assert!(!std::path::Path::new(&format!("{replay}.part")).exists(), "the .part file is renamed into place");
+
+    let out = magmaflow(&["replay", &replay, "--headless", "--verify"]);
+    assert!(out.status.success(), "{}{}", stdout(&out), stderr(&out));
+    assert!(stdout(&out).contains("verified 5 checkpoints over 300 frames"), "{}", stdout(&out));
+    assert!(!stderr(&out).contains("ETA"), "no progress bar on a pipe: {}", stderr(&out));
+
+    // The third checkpoint's hash changed: verify names it and the last good one, and says
+    // this build agrees with itself at 1 thread (so the recording is what changed).
+    let line = text.lines().find(|l| l.starts_with("h 180 ")).unwrap();
+    let bad = dir.join("bad.replay");
+    std::fs::write(&bad, text.replace(line, "h 180 0123456789abcdef")).unwrap();
+    let out = magmaflow(&["replay", bad.to_str().unwrap(), "--headless", "--verify"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+    let said = stdout(&out);
+    assert!(said.contains("checkpoint at frame 180 differs") && said.contains("the last good checkpoint is frame 120"), "{said}");
+    assert!(said.contains("the same states at") && said.contains("from frame 120 to 180"), "{said}");
+}
+
+#[test]
+fn bad_replays_exit_2_with_one_line_naming_the_file() {
+    let dir = scratch("bad-replays");
+    let replay = record_fly(&dir);
+    let text = std::fs::read_to_string(&replay).unwrap();
+    let cases = [
+        ("truncated.replay", text.lines().take(4).collect::<Vec<_>>().join("\n"), "ends before the header's `level_hash`"),
+        ("foreign.replay", "\u{89}PNG\r\n".to_string(), "not a magmaflow replay"),
+        ("newer.replay", text.replacen("magmaflow-replay 1", "magmaflow-replay 9", 1), "newer than this build reads"),
+        ("corrupt.replay", text.replacen("r 60 0 0 0 0 0", "r 60 0 0 zz 0 0", 1), "aim_x \"zz\""),
+        (
+            "other-level.replay",
+            text.replacen("levels/01_water_cave.ron", "levels/02_magma_cave.ron", 1),
+            "the level levels/02_magma_cave.ron changed since recording",
+        ),
+    ];
+    for (name, body, want) in cases {
+        let path = dir.join(name);
+        std::fs::write(&path, body).unwrap();
+        let out = magmaflow(&["replay", path.to_str().unwrap(), "--headless", "--verify"]);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.starts_with(&path.display().to_string()) && err.contains(want), "{name}: {err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+    }
+    // --force plays the replay on the changed level anyway, without verifying.
+    let path = dir.join("other-level.replay");
+    let out = magmaflow(&["replay", path.to_str().unwrap(), "--headless", "--verify", "--force"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stderr(&out).contains("playing anyway, not verifying") && stdout(&out).contains("played over 300 frames"));
+}
+
+#[test]
+fn a_snapshot_resumes_a_replay_and_the_sync_test_and_trace_run() {
+    let dir = scratch("snapshot");
+    let replay = record_fly(&dir);
+    let snap = dir.join("at137.snap").display().to_string();
+    let out = magmaflow(&["replay", &replay, "--headless", "--verify", "--snapshot-at", "137", &snap]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let out = magmaflow(&["replay", &replay, "--headless", "--verify", "--from-snapshot", &snap, "--stats-json"]);
+    assert!(out.status.success(), "{}{}", stdout(&out), stderr(&out));
+    assert!(stdout(&out).contains("verified 3 checkpoints over 300 frames"), "{}", stdout(&out));
+
+    let trace = dir.join("trace.jsonl").display().to_string();
+    let out = magmaflow(&["replay", &replay, "--headless", "--verify", "--synctest", "2", "--trace", &trace, "--every", "100"]);
+    assert!(out.status.success(), "{}{}", stdout(&out), stderr(&out));
+    let lines: Vec<serde_json::Value> =
+        std::fs::read_to_string(&trace).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.iter().map(|l| l["tick"].as_u64().unwrap()).collect::<Vec<_>>(), [100, 200, 300]);
+    assert_eq!(lines[2]["particles"]["by_material"]["water"]["count"], 5405 + 600);
+    assert_eq!(lines[2]["entities"][1]["kind"], "ship");
+
+    let damaged = dir.join("damaged.snap");
+    let mut bytes = std::fs::read(&snap).unwrap();
+    bytes.truncate(bytes.len() / 2);
+    std::fs::write(&damaged, bytes).unwrap();
+    let out = magmaflow(&["replay", &replay, "--headless", "--from-snapshot", damaged.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("damaged or truncated"), "{}", stderr(&out));
+}
+
+#[test]
+fn a_replay_folder_prints_a_line_per_case_a_summary_and_junit() {
+    let dir = scratch("corpus");
+    let replay = record_fly(&dir);
+    std::fs::write(dir.join("fly.expect.ron"), "(checks: [(stat: \"particles.by_material.water.count\", min: 99999)])").unwrap();
+    let junit = dir.join("junit.xml").display().to_string();
+    let out = magmaflow(&["replay", "--verify", dir.to_str().unwrap(), "--junit", &junit]);
+    assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+    assert!(stdout(&out).contains("FAIL fly: particles.by_material.water.count is 6005 at the end, expected 99999..="), "{}", stdout(&out));
+    assert!(stdout(&out).contains("replays: 0 passed, 1 failed"));
+    assert!(std::fs::read_to_string(&junit).unwrap().contains("failures=\"1\""));
+    // Re-recording never hides a failing expectation: the replay is left as it was.
+    let before = std::fs::read_to_string(&replay).unwrap();
+    let out = magmaflow(&["replay", "--rehash", dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stdout(&out).contains("not re-recorded, its expectations fail"), "{}", stdout(&out));
+    assert_eq!(std::fs::read_to_string(&replay).unwrap(), before);
+}
+
+#[test]
+fn options_that_do_nothing_in_a_mode_are_refused() {
+    let out = magmaflow(&["play", "--ticks", "5", "levels/01_water_cave.ron"]);
+    assert_eq!(out.status.code(), Some(2), "--ticks without --headless: {}", stderr(&out));
+    let out = magmaflow(&["play", "--headless", "--frames", "5", "levels/01_water_cave.ron"]);
+    assert_eq!(out.status.code(), Some(2), "--frames with --headless: {}", stderr(&out));
+}

@@ -71,6 +71,6 @@ fn magma_poured_on_water_sizzles() {
     }
     assert!(sizzles > 20, "only {sizzles} magma-water reactions in two seconds");
     assert!(splashes > 0, "magma falling into water made no splash");
-    let rock = game.stats().particles.by_material.get("rock").copied().unwrap_or(0);
+    let rock = game.stats().particles.count("rock");
     assert!(rock > 20, "the reaction left only {rock} rock particles");
 }

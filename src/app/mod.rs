@@ -23,6 +23,7 @@ use crate::game::{Game, TICK_DT};
 use crate::input::{Gamepads, KeyboardState, merge};
 use crate::level::Level;
 use crate::render::{Gpu, RenderError, Renderer};
+use crate::replay::{Recorder, header_for};
 use crate::sim::MaterialTable;
 use overlay::Overlay;
 
@@ -35,6 +36,8 @@ pub struct PlayOptions {
     pub materials: MaterialTable,
     /// Exit after this many rendered frames (smoke tests); `None` runs until closed.
     pub max_frames: Option<u64>,
+    /// Record what is played as a replay to this file.
+    pub record: Option<std::path::PathBuf>,
 }
 
 #[derive(Debug)]
@@ -78,6 +81,7 @@ struct App {
     last: Option<Instant>,
     accumulator: f32,
     frames: u64,
+    recorder: Option<Recorder>,
     error: Option<AppError>,
 }
 
@@ -86,6 +90,16 @@ pub fn run(opts: PlayOptions) -> Result<(), AppError> {
     let event_loop = EventLoop::new().map_err(|e| AppError::NoDisplay(e.to_string()))?;
     event_loop.set_control_flow(ControlFlow::Poll);
     let game = Game::new(&opts.level, opts.materials.clone());
+    let recorder = match &opts.record {
+        Some(path) => {
+            let header = header_for(&opts.level, &opts.materials, game.particles().config());
+            Some(
+                Recorder::create(path, &header)
+                    .map_err(|e| AppError::Window(format!("cannot record to {}: {e}", path.display())))?,
+            )
+        }
+        None => None,
+    };
     let mut audio = Audio::new(AudioMode::Device);
     audio.set_music(true);
     let mut app = App {
@@ -101,9 +115,16 @@ pub fn run(opts: PlayOptions) -> Result<(), AppError> {
         last: None,
         accumulator: 0.0,
         frames: 0,
+        recorder,
         error: None,
     };
     event_loop.run_app(&mut app).map_err(|e| AppError::Window(e.to_string()))?;
+    if let Some(r) = app.recorder.take() {
+        let path = r
+            .finish(&mut app.game)
+            .map_err(|e| AppError::Window(format!("cannot finish the recording: {e}")))?;
+        log::info!("recorded {}", path.display());
+    }
     match app.error {
         Some(e) => Err(e),
         None => Ok(()),
@@ -155,6 +176,12 @@ impl App {
             let tick = self.game.tick();
             self.game.step(input);
             self.accumulator -= TICK_DT;
+            if let Some(r) = self.recorder.as_mut()
+                && let Err(e) = r.record(input, &mut self.game)
+            {
+                log::warn!("recording stopped: {e}");
+                self.recorder = None;
+            }
             if self.game.tick() != tick {
                 self.sounds.clear();
                 tick_sounds(&mut self.game, &mut self.sounds);

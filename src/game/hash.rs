@@ -17,6 +17,12 @@ impl StateHasher {
         self.f32(v.y);
     }
 
+    /// A length-prefixed byte string.
+    pub fn bytes(&mut self, b: &[u8]) {
+        self.u64(b.len() as u64);
+        self.0.update(b);
+    }
+
     pub fn u64(&mut self, v: u64) {
         self.0.update(&v.to_le_bytes());
     }

@@ -8,11 +8,14 @@ use glam::Vec2;
 
 use super::particles::Particles;
 use super::resources::StableId;
+use super::schedule::TickSet;
 use super::ship::{Body, Ship};
+use super::state::{StateComponent, StateRegistry};
 use crate::sim::{Handle, MaterialId, ParticleWorld};
+use bevy_ecs::message::MessageRegistry;
 
 /// The interactor particles an entity owns, with their offsets from its centre.
-#[derive(Component, Clone, Debug, Default)]
+#[derive(Component, Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Interactors {
     pub offsets: Vec<Vec2>,
     pub handles: Vec<Handle>,
@@ -37,6 +40,25 @@ impl Interactors {
             offsets.iter().filter_map(|o| world.spawn_interactor(centre + *o, radius).ok()).collect();
         Interactors { offsets, handles }
     }
+}
+
+impl StateComponent for Interactors {
+    const NAME: &'static str = "Interactors";
+    fn floats(&self) -> Vec<f32> {
+        self.offsets.iter().flat_map(|o| [o.x, o.y]).collect()
+    }
+}
+
+/// The interactor feature: interactors follow their entities before the step, and their
+/// contacts become messages after it.
+pub fn install(world: &mut World, schedule: &mut Schedule) {
+    world.resource_mut::<StateRegistry>().register::<Interactors>();
+    MessageRegistry::register_message::<ShipTouched>(world);
+    MessageRegistry::register_message::<ShipHeated>(world);
+    schedule.add_systems((
+        follow_entities.in_set(TickSet::Prepare).after(super::ship::ship_motion),
+        ship_contacts.in_set(TickSet::Writeback),
+    ));
 }
 
 /// A ship touched particles of `material` this tick.

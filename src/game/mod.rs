@@ -9,6 +9,8 @@ mod resources;
 mod rules;
 mod schedule;
 mod ship;
+mod state;
+mod stats;
 
 use bevy_ecs::prelude::*;
 use glam::Vec2;
@@ -20,23 +22,36 @@ pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInpu
 pub use rules::ShipHeat;
 pub use schedule::{Tick, TickSet, new_tick_schedule};
 pub use ship::{Body, SHIP_RADIUS, Ship};
-
-use bevy_ecs::message::MessageRegistry;
+pub use state::{ColumnSnapshot, GameState, StateComponent, StateDiff, StateRegistry};
+pub use stats::{EntityStats, MaterialStats, ParticleStats, Stats};
 
 use crate::input::{InputFrame, button};
 use crate::level::Level;
 use crate::sim::{MaterialTable, ParticleWorld, SimConfig};
+use state::GameState as Snapshot;
 
 /// Particles a level may hold at once: the talk's 32,768 with room for emitters and reactions.
 pub const PARTICLE_CAPACITY: usize = 65_536;
-/// Interactors on the ship's hull ring (plus one at its centre).
-const SHIP_INTERACTORS: usize = 8;
-const SHIP_INTERACTOR_RADIUS: f32 = 3.0;
-
 pub struct Game {
     world: World,
     schedule: Schedule,
     paused: bool,
+}
+
+/// What kind of thing an entity is (stats, the divergence locator, and the rules that filter by
+/// owner kind).
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum EntityKind {
+    Ship,
+    /// A level emitter.
+    Vent,
+}
+
+impl StateComponent for EntityKind {
+    const NAME: &'static str = "EntityKind";
+    fn floats(&self) -> Vec<f32> {
+        Vec::new()
+    }
 }
 
 /// What rendering needs of the ship, interpolated by the caller.
@@ -47,67 +62,26 @@ pub struct ShipView {
     pub angle: f32,
 }
 
-/// A summary of the state for `--stats-json` and tests.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct Stats {
-    pub tick: u64,
-    pub state_hash: String,
-    pub particles: ParticleStats,
-    pub nonfinite: u64,
-    pub ship: Option<[f32; 2]>,
-    pub ship_heat: f32,
-    pub refused_spawns: u64,
-    pub paused: bool,
-}
-
-#[derive(Clone, Debug, Default, serde::Serialize)]
-pub struct ParticleStats {
-    pub total: u64,
-    pub by_material: std::collections::BTreeMap<String, u64>,
-    /// Settled particles asleep (left out of most of the step).
-    pub sleeping: u64,
-}
-
 impl Game {
     /// A game on `level` with the material table `materials` (the one the level was validated
-    /// against).
+    /// against). Each feature installs its components, messages and systems.
     pub fn new(level: &Level, materials: MaterialTable) -> Game {
         let mut world = World::new();
-        MessageRegistry::register_message::<ShipTouched>(&mut world);
-        MessageRegistry::register_message::<ShipHeated>(&mut world);
         world.insert_resource(TickInput::default());
         world.insert_resource(TickCount::default());
-
-        let mut sim =
-            ParticleWorld::new(materials, level.walls.clone(), SimConfig::default(), PARTICLE_CAPACITY);
-        particles::fill_pools(&mut sim, level);
-        let mut ids = IdAllocator::default();
-        for emitter in particles::emitters(level, &sim) {
-            world.spawn((ids.allocate(), emitter));
-        }
-        let (sx, sy) = level.file.ship_start;
-        let start = Vec2::new(sx, sy);
-        let hull = Interactors::ring(&mut sim, start, SHIP_RADIUS, SHIP_INTERACTORS, SHIP_INTERACTOR_RADIUS);
-        world.spawn((
-            ids.allocate(),
-            Ship::default(),
-            ShipHeat::default(),
-            hull,
-            Body { pos: start, prev_pos: start, vel: Vec2::ZERO },
-        ));
-        world.insert_resource(ids);
+        world.insert_resource(IdAllocator::default());
+        let mut registry = StateRegistry::default();
+        registry.register::<EntityKind>();
+        world.insert_resource(registry);
+        let sim = ParticleWorld::new(materials, level.walls.clone(), SimConfig::default(), PARTICLE_CAPACITY);
         world.insert_resource(Particles(sim));
-
         let mut schedule = new_tick_schedule();
-        schedule.add_systems((
-            ship::ship_intent.in_set(TickSet::Input),
-            (ship::ship_motion, interactors::follow_entities, particles::run_emitters)
-                .chain()
-                .in_set(TickSet::Prepare),
-            particles::step_particles.in_set(TickSet::Step),
-            interactors::ship_contacts.in_set(TickSet::Writeback),
-            rules::ship_heat.in_set(TickSet::Rules),
-        ));
+
+        particles::install(&mut world, &mut schedule, level);
+        ship::install(&mut world, &mut schedule, level);
+        interactors::install(&mut world, &mut schedule);
+        rules::install(&mut world, &mut schedule);
+
         Game { world, schedule, paused: false }
     }
 
@@ -158,67 +132,75 @@ impl Game {
         q.iter(&self.world).min_by_key(|(id, _)| **id).map_or(0.0, |(_, h)| h.gauge)
     }
 
-    /// Hash of every simulation component, entities in stable-id order.
+    /// The whole state at this tick boundary (snapshots, sync tests, the divergence locator).
+    pub fn state(&mut self) -> Snapshot {
+        let registry = self.world.resource::<StateRegistry>().clone();
+        Snapshot {
+            tick: self.tick(),
+            paused: self.paused,
+            last_id: self.world.resource::<IdAllocator>().last(),
+            sim: self.particles().state().clone(),
+            columns: registry.save(&mut self.world),
+        }
+    }
+
+    /// Puts the game in `state` (taken from a game on the same level and materials): every
+    /// entity is replaced, the particle world restored. Continuing gives the hashes the
+    /// original run gave. On error the game is unchanged where the particle state was refused,
+    /// and must not be stepped where an entity was.
+    pub fn restore(&mut self, state: &Snapshot) -> Result<(), String> {
+        self.world.resource_mut::<Particles>().0.restore(state.sim.clone()).map_err(|e| e.to_string())?;
+        let registry = self.world.resource::<StateRegistry>().clone();
+        registry.load(&mut self.world, &state.columns)?;
+        self.world.resource_mut::<TickCount>().0 = state.tick;
+        *self.world.resource_mut::<IdAllocator>() = IdAllocator::starting_after(state.last_id);
+        self.paused = state.paused;
+        Ok(())
+    }
+
+    /// Hash of the whole state: the tick, the particle world, then every registered component
+    /// column (entities in stable-id order, each component by its serialised bytes).
     pub fn state_hash(&mut self) -> u64 {
+        let registry = self.world.resource::<StateRegistry>().clone();
         let mut h = StateHasher::default();
         h.u64(self.tick());
+        h.u64(self.paused as u64);
+        h.u64(self.world.resource::<IdAllocator>().last() as u64);
         h.u64(self.particles().state_hash());
-        let mut q = self.world.query::<(&StableId, &Ship, &Body, &ShipHeat)>();
-        let mut ships: Vec<_> = q.iter(&self.world).collect();
-        ships.sort_by_key(|(id, ..)| **id);
-        for (id, ship, body, heat) in ships {
-            h.u64(id.0 as u64);
-            h.f32(ship.angle);
-            h.vec2(ship.intent);
-            h.vec2(body.pos);
-            h.vec2(body.prev_pos);
-            h.vec2(body.vel);
-            h.f32(heat.gauge);
-        }
-        let mut q = self.world.query::<(&StableId, &Emitter)>();
-        let mut emitters: Vec<_> = q.iter(&self.world).collect();
-        emitters.sort_by_key(|(id, _)| **id);
-        for (id, e) in emitters {
-            h.u64(id.0 as u64);
-            h.f32(e.owed);
-            h.u64(e.emitted);
+        for column in registry.save(&mut self.world) {
+            h.bytes(column.name.as_bytes());
+            for (id, bytes) in &column.rows {
+                h.u64(id.0 as u64);
+                h.bytes(bytes);
+            }
         }
         h.finish()
     }
 
     /// Count of NaN or infinite values anywhere in the simulated state.
     pub fn nonfinite(&mut self) -> u64 {
-        let mut q = self.world.query::<(&Ship, &Body)>();
-        let ships = q
-            .iter(&self.world)
-            .flat_map(|(s, b)| [s.angle, s.intent.x, s.intent.y, b.pos.x, b.pos.y, b.vel.x, b.vel.y])
-            .filter(|v| !v.is_finite())
-            .count() as u64;
-        ships + self.particles().nonfinite_count() as u64
+        let registry = self.world.resource::<StateRegistry>().clone();
+        registry.nonfinite(&mut self.world) + self.particles().nonfinite_count() as u64
+    }
+
+    /// Every entity's registered components as JSON, by stable id.
+    pub fn entities(&mut self) -> Vec<EntityStats> {
+        let registry = self.world.resource::<StateRegistry>().clone();
+        let columns = registry.save(&mut self.world);
+        registry.json(&columns).into_iter().map(|(id, components)| EntityStats::new(id, components)).collect()
     }
 
     pub fn stats(&mut self) -> Stats {
         Stats {
             tick: self.tick(),
             state_hash: format!("{:016x}", self.state_hash()),
-            particles: self.particle_stats(),
+            particles: ParticleStats::of(self.particles()),
             nonfinite: self.nonfinite(),
             ship: self.ship().map(|s| [s.pos.x, s.pos.y]),
             ship_heat: self.ship_heat(),
             refused_spawns: self.particles().refused_spawns(),
             paused: self.paused,
+            entities: self.entities(),
         }
-    }
-
-    fn particle_stats(&self) -> ParticleStats {
-        let sim = self.particles();
-        let by_material = sim
-            .table()
-            .iter()
-            .zip(sim.count_by_material())
-            .filter(|(_, n)| **n > 0)
-            .map(|((_, m), n)| (m.name.clone(), *n as u64))
-            .collect();
-        ParticleStats { total: sim.len() as u64, by_material, sleeping: sim.sleepers() as u64 }
     }
 }

@@ -4,7 +4,10 @@
 use bevy_ecs::prelude::*;
 use glam::Vec2;
 
-use super::resources::{StableId, TICK_DT, TickCount};
+use super::EntityKind;
+use super::resources::{IdAllocator, StableId, TICK_DT, TickCount};
+use super::schedule::TickSet;
+use super::state::{StateComponent, StateRegistry};
 use crate::level::{Level, lattice_points};
 use crate::sim::{MaterialId, ParticleWorld, SpawnError};
 
@@ -13,7 +16,7 @@ use crate::sim::{MaterialId, ParticleWorld, SpawnError};
 pub struct Particles(pub ParticleWorld);
 
 /// A level emitter: spawns `rate` particles per second between its start and stop ticks.
-#[derive(Component, Clone, Debug)]
+#[derive(Component, Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Emitter {
     pub material: MaterialId,
     pub pos: Vec2,
@@ -25,6 +28,39 @@ pub struct Emitter {
     pub owed: f32,
     /// Particles emitted so far; spreads them across the nozzle deterministically.
     pub emitted: u64,
+}
+
+impl StateComponent for Emitter {
+    const NAME: &'static str = "Emitter";
+    fn floats(&self) -> Vec<f32> {
+        vec![self.pos.x, self.pos.y, self.vel.x, self.vel.y, self.rate, self.owed]
+    }
+
+    fn check(&self, sim: &ParticleWorld) -> Result<(), String> {
+        if self.material.index() >= sim.table().len() {
+            return Err(format!("material id {} is not in the table", self.material.0));
+        }
+        Ok(())
+    }
+}
+
+/// The particle feature: the level's pools fill the world, its emitters become vents, and the
+/// world steps once a tick.
+pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
+    world.resource_mut::<StateRegistry>().register::<Emitter>();
+    let emitters = {
+        let sim = &mut world.resource_mut::<Particles>().0;
+        fill_pools(sim, level);
+        emitters(level, sim)
+    };
+    for emitter in emitters {
+        let id = world.resource_mut::<IdAllocator>().allocate();
+        world.spawn((id, EntityKind::Vent, emitter));
+    }
+    schedule.add_systems((
+        run_emitters.in_set(TickSet::Prepare).after(super::interactors::follow_entities),
+        step_particles.in_set(TickSet::Step),
+    ));
 }
 
 /// Narrowest nozzle, px.

@@ -18,7 +18,9 @@ pub struct TickCount(pub u64);
 
 /// Stable ids for entities: bevy's entity ids depend on spawn and despawn history, so anything
 /// order-dependent (hashing, iteration that writes) sorts by this instead.
-#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(
+    Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub struct StableId(pub u32);
 
 /// Hands out `StableId`s in spawn order.
@@ -29,5 +31,15 @@ impl IdAllocator {
     pub fn allocate(&mut self) -> StableId {
         self.0 += 1;
         StableId(self.0)
+    }
+
+    /// The last id handed out (0: none yet).
+    pub fn last(&self) -> u32 {
+        self.0
+    }
+
+    /// An allocator that continues after `last` (a restored state).
+    pub fn starting_after(last: u32) -> IdAllocator {
+        IdAllocator(last)
     }
 }

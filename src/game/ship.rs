@@ -4,8 +4,14 @@
 use bevy_ecs::prelude::*;
 use glam::Vec2;
 
+use super::EntityKind;
+use super::interactors::Interactors;
 use super::particles::Particles;
-use super::resources::{TICK_DT, TickInput};
+use super::resources::{IdAllocator, TICK_DT, TickInput};
+use super::rules::ShipHeat;
+use super::schedule::TickSet;
+use super::state::{StateComponent, StateRegistry};
+use crate::level::Level;
 
 /// Thrust at full stick deflection, px/s².
 pub const THRUST: f32 = 900.0;
@@ -17,8 +23,11 @@ pub const MAX_SPEED: f32 = 480.0;
 pub const SHIP_RADIUS: f32 = 9.0;
 /// Fraction of the into-wall speed kept after a bump (the rest is absorbed).
 const WALL_BOUNCE: f32 = 0.2;
+/// Interactors on the ship's hull ring (plus one at its centre).
+const SHIP_INTERACTORS: usize = 8;
+const SHIP_INTERACTOR_RADIUS: f32 = 3.0;
 
-#[derive(Component, Clone, Copy, Debug, Default)]
+#[derive(Component, Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Ship {
     /// Where the nose points, radians, 0 = +x; turns toward the aim (or flight) direction.
     pub angle: f32,
@@ -27,11 +36,48 @@ pub struct Ship {
 }
 
 /// Position with its previous value, so rendering can interpolate between ticks.
-#[derive(Component, Clone, Copy, Debug, Default)]
+#[derive(Component, Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Body {
     pub pos: Vec2,
     pub prev_pos: Vec2,
     pub vel: Vec2,
+}
+
+impl StateComponent for Ship {
+    const NAME: &'static str = "Ship";
+    fn floats(&self) -> Vec<f32> {
+        vec![self.angle, self.intent.x, self.intent.y]
+    }
+}
+
+impl StateComponent for Body {
+    const NAME: &'static str = "Body";
+    fn floats(&self) -> Vec<f32> {
+        vec![self.pos.x, self.pos.y, self.prev_pos.x, self.prev_pos.y, self.vel.x, self.vel.y]
+    }
+}
+
+/// The ship feature: its components, its spawn at the level's start, and its flight systems.
+pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
+    let mut registry = world.resource_mut::<StateRegistry>();
+    registry.register::<Ship>();
+    registry.register::<Body>();
+    let (sx, sy) = level.file.ship_start;
+    let start = Vec2::new(sx, sy);
+    let hull = {
+        let sim = &mut world.resource_mut::<Particles>().0;
+        Interactors::ring(sim, start, SHIP_RADIUS, SHIP_INTERACTORS, SHIP_INTERACTOR_RADIUS)
+    };
+    let id = world.resource_mut::<IdAllocator>().allocate();
+    world.spawn((
+        id,
+        EntityKind::Ship,
+        Ship::default(),
+        ShipHeat::default(),
+        hull,
+        Body { pos: start, prev_pos: start, vel: Vec2::ZERO },
+    ));
+    schedule.add_systems((ship_intent.in_set(TickSet::Input), ship_motion.in_set(TickSet::Prepare)));
 }
 
 /// Input set: the stick sets the intent; the aim stick (or the flight direction) turns the nose.

@@ -8,25 +8,26 @@ use super::material::{MaterialTable, Phase};
 use super::react::ReactOutput;
 use super::store::{Particles, flag};
 use glam::Vec2;
+use serde::{Deserialize, Serialize};
 
 /// Most foam events kept per tick (the first in slot order); the rest are counted.
 pub const MAX_FOAM: usize = 4096;
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Foam {
     pub pos: Vec2,
     /// Velocity change that caused it (px/s).
     pub strength: f32,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Explosion {
     pub pos: Vec2,
     pub radius: f32,
 }
 
 /// Everything the last tick reported.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct TickEvents {
     pub foam: Vec<Foam>,
     pub foam_dropped: u32,
@@ -34,6 +35,8 @@ pub struct TickEvents {
     /// converted this tick.
     pub reactions: Vec<u32>,
     pub explosions: Vec<Explosion>,
+    /// Particles whose phase changed this tick (the material counts are recounted).
+    pub phase_changes: u32,
 }
 
 impl TickEvents {
@@ -43,6 +46,7 @@ impl TickEvents {
         self.reactions.clear();
         self.reactions.resize(rules, 0);
         self.explosions.clear();
+        self.phase_changes = 0;
     }
 
     /// Takes one substep's reactions and detonations.
@@ -51,6 +55,7 @@ impl TickEvents {
             *a += b;
         }
         out.rule_counts.iter_mut().for_each(|c| *c = 0);
+        self.phase_changes += std::mem::take(&mut out.phase_changes);
         self.explosions.extend(out.explosions.iter().map(|b| Explosion { pos: b.centre, radius: b.radius }));
     }
 

@@ -537,7 +537,7 @@ mod tests {
         for _ in 0..30 {
             s.world.step();
         }
-        let (p, table) = (&s.world.particles, s.world.table());
+        let (p, table) = (&s.world.state.particles, s.world.table());
         assert!(p.bias.iter().any(|&b| b >= 10.0), "the interactor's size is in the bias store");
         let want = p
             .material
@@ -583,8 +583,8 @@ mod tests {
     fn every_particle_lies_inside_the_ring_of_empty_cells() {
         let mut s = scenes::dam_break(2000);
         // Some particles pushed off the map on every side (clamped onto its edge cells).
-        let n = s.world.particles.len();
-        for (k, q) in s.world.particles.pos.iter_mut().enumerate().take(8) {
+        let n = s.world.state.particles.len();
+        for (k, q) in s.world.state.particles.pos.iter_mut().enumerate().take(8) {
             *q = [
                 glam::vec2(-50.0, 10.0),
                 glam::vec2(1e6, 10.0),

@@ -48,7 +48,7 @@ impl Words {
 
 impl ParticleWorld {
     pub fn state_hash(&self) -> u64 {
-        let p = &self.particles;
+        let p = &self.state.particles;
         let mut w = Words { h: Xxh3::new(), buf: Vec::with_capacity(4096) };
         w.vecs(&p.pos);
         w.vecs(&p.vel);
@@ -61,18 +61,18 @@ impl ParticleWorld {
         w.vecs(&p.uv);
         p.flags.iter().for_each(|&f| w.put(f as u32));
         p.handle.iter().for_each(|&h| w.put(h));
-        for c in [p.len() as u64, self.tick, self.refused, self.spawned] {
+        for c in [p.len() as u64, self.state.tick, self.state.refused, self.state.spawned] {
             w.put(c as u32);
             w.put((c >> 32) as u32);
         }
-        self.events.reactions.iter().for_each(|&c| w.put(c));
-        w.put(self.events.explosions.len() as u32);
+        self.state.events.reactions.iter().for_each(|&c| w.put(c));
+        w.put(self.state.events.explosions.len() as u32);
         w.finish()
     }
 
     /// Non-finite values in the float arrays (0 in a healthy world).
     pub fn nonfinite_count(&self) -> usize {
-        let p = &self.particles;
+        let p = &self.state.particles;
         let v = |xs: &[Vec2]| xs.iter().filter(|v| !v.is_finite()).count();
         let f = |xs: &[f32]| xs.iter().filter(|x| x.is_nan() || x.is_infinite() && **x < 0.0).count();
         // `life` is +inf for materials that never dissipate, so only NaN and -inf count there.

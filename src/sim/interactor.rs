@@ -10,6 +10,7 @@ use super::grid::Grid;
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable, Phase};
 use super::store::{Handle, Particles};
 use glam::Vec2;
+use serde::{Deserialize, Serialize};
 
 /// Particles of one material touching an interactor.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -33,14 +34,14 @@ impl InteractorContacts {
     }
 }
 
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 struct Acc {
     counts: [u32; MAX_MATERIALS],
     heat: f32,
 }
 
 /// The live interactors (by handle index, ascending) and their per-tick contact sums.
-#[derive(Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Interactors {
     list: Vec<(u32, Acc)>,
 }
@@ -67,6 +68,21 @@ impl Interactors {
             table.get(p.material[s]).radius + p.bias[s]
         };
         self.list.iter().map(radius).fold(0.0, f32::max)
+    }
+
+    /// Checks a read-back list: ascending, each a live particle of the interactor phase.
+    pub(crate) fn check(&self, p: &Particles, table: &MaterialTable) -> Result<(), String> {
+        if !self.list.windows(2).all(|w| w[0].0 < w[1].0) {
+            return Err("the interactor list is not in handle order".into());
+        }
+        for (index, _) in &self.list {
+            let live =
+                p.handles.index_slot(*index).filter(|&s| table.get(p.material[s]).phase == Phase::Interactor);
+            if live.is_none() {
+                return Err(format!("interactor {index} is not a live interactor particle"));
+            }
+        }
+        Ok(())
     }
 
     pub fn begin_tick(&mut self) {

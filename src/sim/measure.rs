@@ -9,20 +9,20 @@ use glam::Vec2;
 impl ParticleWorld {
     /// Indices of free (integrated) particles.
     fn free(&self) -> impl Iterator<Item = usize> + '_ {
-        let p = &self.particles;
+        let p = &self.state.particles;
         (0..p.len()).filter(|&i| !self.table.get(p.material[i]).rigid)
     }
 
     /// Velocity of slot `i` in px per tick.
     pub fn velocity_per_tick(&self, i: usize) -> Vec2 {
-        self.particles.vel[i] * self.config.substeps.max(1) as f32
+        self.state.particles.vel[i] * self.config.substeps.max(1) as f32
     }
 
     /// Root-mean-square speed of free particles, in particle diameters per tick.
     pub fn rms_speed(&self) -> f64 {
         let (mut sum, mut n) = (0.0f64, 0usize);
         for i in self.free() {
-            let d = 2.0 * self.table.get(self.particles.material[i]).radius;
+            let d = 2.0 * self.table.get(self.state.particles.material[i]).radius;
             sum += ((self.velocity_per_tick(i).length() / d) as f64).powi(2);
             n += 1;
         }
@@ -31,12 +31,12 @@ impl ParticleWorld {
 
     /// Largest speed of a free particle, px per substep.
     pub fn max_step_length(&self) -> f32 {
-        self.free().map(|i| self.particles.vel[i].length()).fold(0.0, f32::max)
+        self.free().map(|i| self.state.particles.vel[i].length()).fold(0.0, f32::max)
     }
 
     /// Smallest centre distance between two non-interactor particles, in diameters of the pair.
     pub fn min_pair_distance(&self) -> f32 {
-        let p = &self.particles;
+        let p = &self.state.particles;
         let cell = 8.0f32;
         let key = |v: Vec2| ((v.x / cell).floor() as i64, (v.y / cell).floor() as i64);
         let mut ids: Vec<(i64, i64, usize)> = (0..p.len())
@@ -69,7 +69,7 @@ impl ParticleWorld {
 
     /// Deepest overlap of a particle with the walls (px).
     pub fn max_wall_penetration(&self) -> f32 {
-        let p = &self.particles;
+        let p = &self.state.particles;
         self.free()
             .filter_map(|i| self.field.push_out(p.pos[i], self.table.get(p.material[i]).radius))
             .map(|po| po.depth)
@@ -78,7 +78,7 @@ impl ParticleWorld {
 
     /// Kinetic + potential energy of free particles (potential measured from y = 0 down).
     pub fn mechanical_energy(&self) -> f64 {
-        let p = &self.particles;
+        let p = &self.state.particles;
         let dt = (self.config.tick_dt() / self.config.substeps.max(1) as f32) as f64;
         self.free()
             .map(|i| {
@@ -92,7 +92,7 @@ impl ParticleWorld {
 
     /// Sum of mass x enthalpy over non-interactor particles.
     pub fn total_heat(&self) -> f64 {
-        let p = &self.particles;
+        let p = &self.state.particles;
         (0..p.len())
             .filter(|&i| self.table.get(p.material[i]).phase != Phase::Interactor)
             .map(|i| self.table.get(p.material[i]).mass as f64 * p.enthalpy[i] as f64)
@@ -101,7 +101,7 @@ impl ParticleWorld {
 
     /// Smallest and largest temperature of non-interactor particles.
     pub fn temperature_range(&self) -> (f32, f32) {
-        let p = &self.particles;
+        let p = &self.state.particles;
         (0..p.len())
             .filter(|&i| self.table.get(p.material[i]).phase != Phase::Interactor)
             .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), i| {
@@ -116,7 +116,9 @@ pub struct Snapshot(Vec<(super::Handle, Vec2)>);
 impl ParticleWorld {
     pub fn snapshot(&self) -> Snapshot {
         Snapshot(
-            (0..self.len()).filter_map(|i| self.handle_at(i).map(|h| (h, self.particles.pos[i]))).collect(),
+            (0..self.len())
+                .filter_map(|i| self.handle_at(i).map(|h| (h, self.state.particles.pos[i])))
+                .collect(),
         )
     }
 
@@ -126,8 +128,8 @@ impl ParticleWorld {
         let (mut sum, mut n) = (0.0f64, 0usize);
         for (h, p) in &before.0 {
             if let Some(s) = self.slot(*h) {
-                let d = 2.0 * self.table.get(self.particles.material[s]).radius;
-                sum += ((self.particles.pos[s].distance(*p) / d / ticks.max(1) as f32) as f64).powi(2);
+                let d = 2.0 * self.table.get(self.state.particles.material[s]).radius;
+                sum += ((self.state.particles.pos[s].distance(*p) / d / ticks.max(1) as f32) as f64).powi(2);
                 n += 1;
             }
         }

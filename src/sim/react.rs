@@ -17,6 +17,8 @@ use glam::Vec2;
 
 /// `fired` marker of a detonation (rules use their index + 1).
 const EXPLODED: u8 = u8::MAX;
+/// `fired` of a particle whose material changed by its enthalpy alone (a phase change).
+const PHASED: u8 = u8::MAX - 1;
 
 pub struct ReactParams {
     pub dt: f32,
@@ -38,6 +40,8 @@ impl ReactParams {
 pub struct ReactOutput {
     pub rule_counts: Vec<u32>,
     pub explosions: Vec<Blast>,
+    /// Particles whose phase changed (melting, freezing, boiling, condensing).
+    pub phase_changes: u32,
 }
 
 /// Scratch of the react stage.
@@ -123,7 +127,7 @@ impl React {
                 let mask = contacts[inv[s + k] as usize].mask;
                 let old = mat[k];
                 let (new, f) = next_material(table, old, mask, &mut h[k], rp);
-                fired[k] = f;
+                fired[k] = if f == 0 && new != old { PHASED } else { f };
                 let m = table.get(new);
                 if new != old {
                     mat[k] = new;
@@ -164,6 +168,7 @@ impl React {
         for (i, &f) in self.fired.iter().enumerate() {
             match f {
                 0 => {}
+                PHASED => out.phase_changes += 1,
                 EXPLODED => {
                     if let Some(x) = table.get(p.material[i]).explosive {
                         out.explosions.push(Blast {

@@ -42,7 +42,7 @@ impl ParticleWorld {
             // Heat moves slowly next to the contact forces, and the exchange is stable at any
             // step (its rate clamp): one exchange per tick, over the tick, in the last substep.
             let heat_now = heat && s + 1 == substeps;
-            let reorder = s == 0 && self.tick.is_multiple_of(REORDER_TICKS);
+            let reorder = s == 0 && self.state.tick.is_multiple_of(REORDER_TICKS);
             self.timed(Stage::Grid, |w| w.grid_pass(s, substeps, reorder, heat_now));
             self.timed(Stage::Contact, |w| w.contact_pass(dt, heat_now, react.reactions));
             if heat_now {
@@ -52,13 +52,13 @@ impl ParticleWorld {
             if react.any() {
                 self.timed(Stage::React, |w| w.react_pass(&react));
             }
-            self.dt_prev = dt;
+            self.state.dt_prev = dt;
         }
         self.timed(Stage::Compact, |w| w.compact_pass());
         self.timed(Stage::Compact, |w| w.sleep_pass(dt));
         self.timed(Stage::Events, |w| w.events_pass());
-        self.thermal_dirty = heat;
-        self.tick += 1;
+        self.state.thermal_dirty = heat;
+        self.state.tick += 1;
     }
 
     fn timed(&mut self, stage: Stage, f: impl FnOnce(&mut Self)) {
@@ -68,13 +68,13 @@ impl ParticleWorld {
     }
 
     fn begin_tick(&mut self) {
-        self.particles.impact.iter_mut().for_each(|x| *x = 0.0);
-        self.interactors.begin_tick();
-        self.events.begin_tick(self.table.reactions().len());
+        self.state.particles.impact.iter_mut().for_each(|x| *x = 0.0);
+        self.state.interactors.begin_tick();
+        self.state.events.begin_tick(self.table.reactions().len());
     }
 
     fn present(&self) -> impl Iterator<Item = &super::Material> + '_ {
-        self.table.iter().filter(|(id, _)| self.counts[id.index()] > 0).map(|(_, m)| m)
+        self.table.iter().filter(|(id, _)| self.state.counts[id.index()] > 0).map(|(_, m)| m)
     }
 
     /// Heat runs when conducting materials are present with a temperature spread, or a material
@@ -90,7 +90,7 @@ impl ParticleWorld {
         // early, instead of a min/max over every particle). A scene at one temperature has
         // none, and finds out in a branch-free pass over the temperatures, in vector code
         // (the pass below branches per particle and stops only at a spread).
-        let temps = &self.particles.temperature;
+        let temps = &self.state.particles.temperature;
         if let Some(&t0) = temps.first()
             && temps.chunks(256).all(|c| c.iter().fold(true, |same, &t| same & (t == t0)))
         {
@@ -100,7 +100,7 @@ impl ParticleWorld {
         for (id, m) in self.table.iter() {
             interactor[id.index()] = m.phase == Phase::Interactor;
         }
-        let p = &self.particles;
+        let p = &self.state.particles;
         let mut temps =
             p.temperature.iter().zip(&p.material).filter(|(_, m)| !interactor[m.index() % MAX_MATERIALS]);
         match temps.next() {
@@ -110,10 +110,10 @@ impl ParticleWorld {
     }
 
     fn react_plan(&self, dt: f32, heat: bool) -> ReactParams {
-        let present = |id: super::MaterialId| self.counts[id.index()] > 0;
+        let present = |id: super::MaterialId| self.state.counts[id.index()] > 0;
         ReactParams {
             dt,
-            phases: self.thermal_dirty || heat,
+            phases: self.state.thermal_dirty || heat,
             reactions: self.table.reactions().iter().any(|r| present(r.a) && present(r.b)),
             lifetimes: self.present().any(|m| m.lifetime.is_some()),
             explosives: self.present().any(|m| m.explosive.is_some()),
@@ -131,23 +131,23 @@ impl ParticleWorld {
                 .map(|m| m.radius * (1.0 + bias_max))
                 .fold(0.0, f32::max)
         } else {
-            grid::largest_contact_radius(&self.particles, &self.table, self.config.parallelism)
+            grid::largest_contact_radius(&self.state.particles, &self.table, self.config.parallelism)
         };
         let input = GridInput {
             table: &self.table,
-            width: self.walls.width() as f32,
-            height: self.walls.height() as f32,
-            cut_radius: fluid.max(self.interactors.max_radius(&self.particles, &self.table)),
+            width: self.state.walls.width() as f32,
+            height: self.state.walls.height() as f32,
+            cut_radius: fluid.max(self.state.interactors.max_radius(&self.state.particles, &self.table)),
             bias_max,
             interactor_t: (substep + 1) as f32 / substeps as f32,
             substeps,
             reorder,
             sleep_after: self.config.sleep_after,
-            sleepers: self.sleepers,
-            heat_terms: by_reach || !self.interactors.is_empty(),
+            sleepers: self.state.sleepers,
+            heat_terms: by_reach || !self.state.interactors.is_empty(),
             par: self.config.parallelism,
         };
-        self.grid.build(&mut self.particles, &input);
+        self.grid.build(&mut self.state.particles, &input);
     }
 
     fn contact_pass(&mut self, dt: f32, heat: bool, touched: bool) {
@@ -158,59 +158,61 @@ impl ParticleWorld {
             viscosity: c.pair_viscosity,
             heat,
             touched,
-            sleepers: self.sleepers > 0,
+            sleepers: self.state.sleepers > 0,
             wake_step2: (c.wake_speed * dt).powi(2),
             par: c.parallelism,
         };
         self.contacts.run(&self.grid, &self.table, &params);
-        if !self.interactors.is_empty() {
-            self.interactors.record(&self.particles, &self.grid, &self.table, dt);
+        if !self.state.interactors.is_empty() {
+            self.state.interactors.record(&self.state.particles, &self.grid, &self.table, dt);
         }
     }
 
     fn heat_pass(&mut self, dt: f32) {
         let hp = HeatParams { dt, ambient: self.config.ambient_temperature, par: self.config.parallelism };
-        self.heat.run(&self.grid, &self.contacts.sums, &self.table, &mut self.particles, &hp);
+        self.heat.run(&self.grid, &self.contacts.sums, &self.table, &mut self.state.particles, &hp);
     }
 
     fn integrate_pass(&mut self, dt: f32) {
         let ip = IntegrateParams {
             dt,
-            dt_prev: self.dt_prev,
+            dt_prev: self.state.dt_prev,
             config: &self.config,
             field: &self.field,
             tiles: &self.tiles,
-            sleepers: self.sleepers > 0,
+            sleepers: self.state.sleepers > 0,
             par: self.config.parallelism,
         };
-        integrate::run(&mut self.particles, &self.grid.inv, &self.contacts.sums, &self.table, &ip);
+        integrate::run(&mut self.state.particles, &self.grid.inv, &self.contacts.sums, &self.table, &ip);
     }
 
     fn react_pass(&mut self, rp: &ReactParams) {
         self.react.run(
-            &mut self.particles,
+            &mut self.state.particles,
             &self.grid.inv,
             &self.contacts.sums,
             &self.table,
             rp,
             &mut self.react_out,
         );
-        self.events.add_react(&mut self.react_out);
+        self.state.events.add_react(&mut self.react_out);
     }
 
     fn compact_pass(&mut self) {
         // Interactors end the tick at rest unless the game moves them again (a pass over every
         // particle, so only where some are present).
         if self.present().any(|m| m.phase == Phase::Interactor) {
-            for (i, m) in self.particles.material.iter().enumerate() {
+            for (i, m) in self.state.particles.material.iter().enumerate() {
                 if self.table.get(*m).phase == Phase::Interactor {
-                    self.particles.vel[i] = glam::Vec2::ZERO;
+                    self.state.particles.vel[i] = glam::Vec2::ZERO;
                 }
             }
         }
-        let dead = compact::compact(&mut self.particles);
-        if dead > 0 || self.events.reactions.iter().any(|&c| c > 0) || !self.events.explosions.is_empty() {
-            compact::recount(&self.particles, &mut self.counts);
+        let dead = compact::compact(&mut self.state.particles);
+        let events = &self.state.events;
+        let changed = events.phase_changes > 0 || events.reactions.iter().any(|&c| c > 0);
+        if dead > 0 || changed || !events.explosions.is_empty() {
+            compact::recount(&self.state.particles, &mut self.state.counts);
         }
     }
 
@@ -218,7 +220,7 @@ impl ParticleWorld {
     fn sleep_pass(&mut self, dt: f32) {
         let mut present = [false; MAX_MATERIALS];
         for (id, _) in self.table.iter() {
-            present[id.index()] = self.counts[id.index()] > 0;
+            present[id.index()] = self.state.counts[id.index()] > 0;
         }
         let may_sleep = sleep::may_sleep(&self.table, &present);
         let rp = RestParams {
@@ -226,10 +228,10 @@ impl ParticleWorld {
             still_step2: (self.config.still_speed * dt).powi(2),
             par: self.config.parallelism,
         };
-        self.sleepers = sleep::count_rest(&mut self.particles, &may_sleep, &rp);
+        self.state.sleepers = sleep::count_rest(&mut self.state.particles, &may_sleep, &rp);
     }
 
     fn events_pass(&mut self) {
-        self.events.collect_foam(&self.particles, &self.table, self.config.foam_threshold);
+        self.state.events.collect_foam(&self.state.particles, &self.table, self.config.foam_threshold);
     }
 }

@@ -8,6 +8,7 @@ use super::config::Parallelism;
 use super::material::MaterialId;
 use super::par::for_chunks;
 use glam::Vec2;
+use serde::{Deserialize, Serialize};
 use std::mem::size_of;
 
 /// Flag bits (`Particles::flags`).
@@ -32,7 +33,7 @@ pub mod flag {
 }
 
 /// A stable reference to a particle: valid until it is despawned or deleted.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct Handle {
     index: u32,
     generation: u32,
@@ -48,14 +49,14 @@ impl Handle {
 const FREE: u32 = 1 << 31;
 const END: u32 = FREE - 1;
 
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 struct Entry {
     slot: u32,
     generation: u32,
 }
 
 /// Slot table: handle index -> current slot.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Handles {
     entries: Vec<Entry>,
     free_head: u32,
@@ -91,6 +92,12 @@ impl Handles {
         (e.generation == h.generation && e.slot & FREE == 0).then_some(e.slot as usize)
     }
 
+    /// The slot of a live handle index (read-back checks), `None` if free or out of range.
+    pub(crate) fn index_slot(&self, index: u32) -> Option<usize> {
+        let e = self.entries.get(index as usize)?;
+        (e.slot & FREE == 0).then_some(e.slot as usize)
+    }
+
     pub(crate) fn slot_of_index(&self, index: u32) -> usize {
         self.entries[index as usize].slot as usize
     }
@@ -115,7 +122,7 @@ impl Handles {
 }
 
 /// Everything a particle is, one array per field.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Particles {
     // hot
     pub(crate) pos: Vec<Vec2>,
@@ -242,6 +249,70 @@ impl Particles {
         self.uv.truncate(n);
         self.flags.truncate(n);
         self.handle.truncate(n);
+    }
+
+    /// Grows every array's allocation back to `capacity` (a clone or a read-back holds only
+    /// its length), so spawning never reallocates.
+    pub(crate) fn reserve_to_capacity(&mut self) {
+        let more = self.capacity.saturating_sub(self.len());
+        self.pos.reserve_exact(more);
+        self.vel.reserve_exact(more);
+        self.bias.reserve_exact(more);
+        self.material.reserve_exact(more);
+        self.enthalpy.reserve_exact(more);
+        self.temperature.reserve_exact(more);
+        self.life.reserve_exact(more);
+        self.impact.reserve_exact(more);
+        self.uv.reserve_exact(more);
+        self.flags.reserve_exact(more);
+        self.handle.reserve_exact(more);
+    }
+
+    /// Checks a read-back store: every array as long as `pos`, within capacity, every live
+    /// handle pointing at the slot that names it, and the free list ending.
+    pub(crate) fn check(&self) -> Result<(), String> {
+        let n = self.len();
+        let lens = [
+            ("vel", self.vel.len()),
+            ("bias", self.bias.len()),
+            ("material", self.material.len()),
+            ("enthalpy", self.enthalpy.len()),
+            ("temperature", self.temperature.len()),
+            ("life", self.life.len()),
+            ("impact", self.impact.len()),
+            ("uv", self.uv.len()),
+            ("flags", self.flags.len()),
+            ("handle", self.handle.len()),
+        ];
+        if let Some((name, len)) = lens.iter().find(|(_, len)| *len != n) {
+            return Err(format!("particles.{name} holds {len} entries, particles.pos {n}"));
+        }
+        if n > self.capacity {
+            return Err(format!("{n} particles over a capacity of {}", self.capacity));
+        }
+        let entries = &self.handles.entries;
+        for (slot, &index) in self.handle.iter().enumerate() {
+            match entries.get(index as usize) {
+                Some(e) if e.slot as usize == slot => {}
+                _ => return Err(format!("the handle of slot {slot} does not point back at it")),
+            }
+        }
+        let live = entries.iter().filter(|e| e.slot & FREE == 0).count();
+        let mut free = self.handles.free_head;
+        for _ in 0..=entries.len() {
+            if free == END {
+                return if live == n {
+                    Ok(())
+                } else {
+                    Err(format!("{live} live handles for {n} particles"))
+                };
+            }
+            free = match entries.get(free as usize) {
+                Some(e) if e.slot & FREE != 0 => e.slot & !FREE,
+                _ => return Err("the handles' free list is broken".into()),
+            };
+        }
+        Err("the handles' free list loops".into())
     }
 
     /// Removes slot `i` now (last particle into the hole) and frees its handle.

@@ -14,6 +14,7 @@ use super::material::{MaterialId, MaterialTable, Phase};
 use super::react::{React, ReactOutput};
 use super::sleep;
 use super::stage::StageTimes;
+use super::state::SimState;
 use super::store::{Handle, NewParticle, Particles};
 use crate::field::testmaps::SplitMix64;
 use crate::field::{Rect, SignedField, Tiles, WallMap};
@@ -51,30 +52,21 @@ impl fmt::Display for SpawnError {
 impl std::error::Error for SpawnError {}
 
 pub struct ParticleWorld {
+    /// Everything the state hash covers: a snapshot is a copy of it (state.rs).
+    pub(crate) state: SimState,
     pub(crate) table: MaterialTable,
-    pub(crate) walls: WallMap,
+    pub(crate) config: SimConfig,
+    // Derived from `state.walls`, rebuilt when a restore changes them.
     pub(crate) field: SignedField,
     /// The field's coarse clearance (the integrate stage's first wall test).
     pub(crate) tiles: Tiles,
-    pub(crate) config: SimConfig,
-    pub(crate) particles: Particles,
+    // Each stage's scratch, rebuilt from the state every step.
     pub(crate) grid: Grid,
     pub(crate) contacts: Contacts,
     pub(crate) heat: Heat,
     pub(crate) react: React,
     pub(crate) react_out: ReactOutput,
-    pub(crate) interactors: Interactors,
-    pub(crate) events: TickEvents,
     pub(crate) times: StageTimes,
-    pub(crate) counts: Vec<u32>,
-    pub(crate) tick: u64,
-    pub(crate) dt_prev: f32,
-    pub(crate) refused: u64,
-    pub(crate) spawned: u64,
-    /// Enthalpy changed outside the heat stage (laser, blast): check phases next tick.
-    pub(crate) thermal_dirty: bool,
-    /// Particles asleep after the last tick (sleep.rs).
-    pub(crate) sleepers: usize,
 }
 
 /// The fixed flow-uv of the n-th spawned particle: the first SplitMix64 output seeded with n
@@ -95,21 +87,11 @@ impl ParticleWorld {
         let tiles = Tiles::new(&field);
         let dt_prev = config.tick_dt() / config.substeps.max(1) as f32;
         let n = materials.len();
-        ParticleWorld {
-            table: materials,
-            walls,
-            field,
-            tiles,
-            config,
+        let state = SimState {
             particles: Particles::with_capacity(capacity),
-            grid: Grid::default(),
-            contacts: Contacts::default(),
-            heat: Heat::default(),
-            react: React::default(),
-            react_out: ReactOutput::default(),
+            walls: std::sync::Arc::new(walls),
             interactors: Interactors::default(),
             events: TickEvents::default(),
-            times: StageTimes::default(),
             counts: vec![0; n],
             tick: 0,
             dt_prev,
@@ -117,6 +99,19 @@ impl ParticleWorld {
             spawned: 0,
             thermal_dirty: false,
             sleepers: 0,
+        };
+        ParticleWorld {
+            state,
+            table: materials,
+            config,
+            field,
+            tiles,
+            grid: Grid::default(),
+            contacts: Contacts::default(),
+            heat: Heat::default(),
+            react: React::default(),
+            react_out: ReactOutput::default(),
+            times: StageTimes::default(),
         }
     }
 
@@ -143,14 +138,14 @@ impl ParticleWorld {
             enthalpy,
             temperature: m.temperature(enthalpy),
             life: m.lifetime.unwrap_or(f32::INFINITY),
-            uv: spawn_uv(self.spawned),
+            uv: spawn_uv(self.state.spawned),
         };
-        let Some(h) = self.particles.push(new) else {
-            self.refused += 1;
-            return Err(SpawnError::Full { capacity: self.particles.capacity() });
+        let Some(h) = self.state.particles.push(new) else {
+            self.state.refused += 1;
+            return Err(SpawnError::Full { capacity: self.state.particles.capacity() });
         };
-        self.spawned += 1;
-        self.counts[material.index()] += 1;
+        self.state.spawned += 1;
+        self.state.counts[material.index()] += 1;
         Ok(h)
     }
 
@@ -196,16 +191,16 @@ impl ParticleWorld {
         let m = self.table.get(material);
         let (bias, t) = (radius - m.radius, m.temperature);
         let h = self.push(material, pos, Vec2::ZERO, bias, t)?;
-        self.interactors.add(h);
+        self.state.interactors.add(h);
         Ok(h)
     }
 
     /// Moves an interactor; the next step sweeps it from where it was. False if `h` is stale.
     pub fn move_interactor(&mut self, h: Handle, pos: Vec2) -> bool {
-        match self.particles.handles.slot(h) {
+        match self.state.particles.handles.slot(h) {
             Some(s) if pos.is_finite() => {
-                self.particles.vel[s] += pos - self.particles.pos[s];
-                self.particles.pos[s] = pos;
+                self.state.particles.vel[s] += pos - self.state.particles.pos[s];
+                self.state.particles.pos[s] = pos;
                 true
             }
             _ => false,
@@ -213,36 +208,36 @@ impl ParticleWorld {
     }
 
     pub fn contacts(&self, h: Handle) -> InteractorContacts {
-        self.interactors.contacts(h)
+        self.state.interactors.contacts(h)
     }
 
     /// Removes a particle now; other handles stay valid. False if `h` is stale.
     pub fn despawn(&mut self, h: Handle) -> bool {
-        let Some(s) = self.particles.handles.slot(h) else {
+        let Some(s) = self.state.particles.handles.slot(h) else {
             return false;
         };
-        self.interactors.remove(h);
-        self.counts[self.particles.material[s].index()] -= 1;
-        self.particles.remove_now(s);
+        self.state.interactors.remove(h);
+        self.state.counts[self.state.particles.material[s].index()] -= 1;
+        self.state.particles.remove_now(s);
         true
     }
 
     /// Sets a particle's temperature (scenes, the editor). False if `h` is stale.
     pub fn set_temperature(&mut self, h: Handle, temperature: f32) -> bool {
-        let Some(s) = self.particles.handles.slot(h) else {
+        let Some(s) = self.state.particles.handles.slot(h) else {
             return false;
         };
-        let m = self.table.get(self.particles.material[s]);
-        self.particles.enthalpy[s] = m.enthalpy_at(temperature);
-        self.particles.temperature[s] = m.temperature(self.particles.enthalpy[s]);
-        self.thermal_dirty = true;
+        let m = self.table.get(self.state.particles.material[s]);
+        self.state.particles.enthalpy[s] = m.enthalpy_at(temperature);
+        self.state.particles.temperature[s] = m.temperature(self.state.particles.enthalpy[s]);
+        self.state.thermal_dirty = true;
         true
     }
 
     /// A laser spot: deposits `joules` nearest the centre first; returns what was absorbed.
     pub fn heat_disc(&mut self, centre: Vec2, radius: f32, joules: f32) -> f32 {
-        self.thermal_dirty = true;
-        blast::heat_disc(&mut self.particles, &self.table, centre, radius, joules)
+        self.state.thermal_dirty = true;
+        blast::heat_disc(&mut self.state.particles, &self.table, centre, radius, joules)
     }
 
     /// Pushes free particles within `radius` away from `centre` (velocity change `impulse` px/s
@@ -253,7 +248,7 @@ impl ParticleWorld {
         }
         let b = [Blast { centre, radius, impulse, heat: 0.0 }];
         let dt = self.substep_dt();
-        blast::apply_blasts(&mut self.particles, &self.table, &b, dt, self.config.parallelism);
+        blast::apply_blasts(&mut self.state.particles, &self.table, &b, dt, self.config.parallelism);
     }
 
     /// Clears the wall pixels in `rect` and, with `into`, fills them with particles of that
@@ -262,13 +257,13 @@ impl ParticleWorld {
         let r = into.map_or(2.0, |m| self.table.get(m).radius);
         let step = (2.0 * r).max(1.0) as u32;
         let mut spawned = 0;
-        let (x1, y1) = (rect.x1.min(self.walls.width()), rect.y1.min(self.walls.height()));
+        let (x1, y1) = (rect.x1.min(self.state.walls.width()), rect.y1.min(self.state.walls.height()));
         for by in (rect.y0..y1).step_by(step as usize) {
             for bx in (rect.x0..x1).step_by(step as usize) {
                 let block = Rect { x0: bx, y0: by, x1: (bx + step).min(x1), y1: (by + step).min(y1) };
-                let had_wall =
-                    (block.y0..block.y1).any(|y| (block.x0..block.x1).any(|x| self.walls.is_wall(x, y)));
-                self.walls.fill_rect(block, false);
+                let had_wall = (block.y0..block.y1)
+                    .any(|y| (block.x0..block.x1).any(|x| self.state.walls.is_wall(x, y)));
+                std::sync::Arc::make_mut(&mut self.state.walls).fill_rect(block, false);
                 let centre =
                     Vec2::new((block.x0 + block.x1) as f32 * 0.5, (block.y0 + block.y1) as f32 * 0.5);
                 if let Some(m) = into.filter(|_| had_wall)
@@ -278,8 +273,8 @@ impl ParticleWorld {
                 }
             }
         }
-        self.field.update_window(&self.walls, rect);
-        let (w, h) = (self.walls.width(), self.walls.height());
+        self.field.update_window(&self.state.walls, rect);
+        let (w, h) = (self.state.walls.width(), self.state.walls.height());
         self.tiles.update(&self.field, rect.grow_clipped(self.field.max_dist(), w, h));
         self.wake_all();
         spawned
@@ -288,23 +283,23 @@ impl ParticleWorld {
     pub fn set_walls(&mut self, walls: WallMap) {
         self.field = SignedField::exact(&walls);
         self.tiles = Tiles::new(&self.field);
-        self.walls = walls;
+        self.state.walls = std::sync::Arc::new(walls);
         self.wake_all();
     }
 
     /// Wakes every sleeping particle (walls changed under them).
     fn wake_all(&mut self) {
-        sleep::wake_all(&mut self.particles);
-        self.sleepers = 0;
+        sleep::wake_all(&mut self.state.particles);
+        self.state.sleepers = 0;
     }
 
     /// Particles asleep after the last tick (settled, and left out of most of the step).
     pub fn sleepers(&self) -> usize {
-        self.sleepers
+        self.state.sleepers
     }
 
     pub fn walls(&self) -> &WallMap {
-        &self.walls
+        &self.state.walls
     }
     pub fn field(&self) -> &SignedField {
         &self.field
@@ -320,23 +315,23 @@ impl ParticleWorld {
         &mut self.config
     }
     pub fn tick(&self) -> u64 {
-        self.tick
+        self.state.tick
     }
     pub fn len(&self) -> usize {
-        self.particles.len()
+        self.state.particles.len()
     }
     pub fn is_empty(&self) -> bool {
-        self.particles.is_empty()
+        self.state.particles.is_empty()
     }
     pub fn capacity(&self) -> usize {
-        self.particles.capacity()
+        self.state.particles.capacity()
     }
     /// Spawns refused because the world was full.
     pub fn refused_spawns(&self) -> u64 {
-        self.refused
+        self.state.refused
     }
     pub fn count_by_material(&self) -> &[u32] {
-        &self.counts
+        &self.state.counts
     }
     pub fn stage_times(&self) -> &StageTimes {
         &self.times
@@ -344,60 +339,60 @@ impl ParticleWorld {
 
     // Read-only views for rendering and audio (slot order; stable within a tick).
     pub fn positions(&self) -> &[Vec2] {
-        &self.particles.pos
+        &self.state.particles.pos
     }
     /// Positions one tick earlier, extrapolated from the last substep's displacement (for
     /// interpolating between ticks).
     pub fn previous_positions(&self) -> Vec<Vec2> {
         let ticks = self.config.substeps.max(1) as f32;
-        self.particles.pos.iter().zip(&self.particles.vel).map(|(p, v)| *p - *v * ticks).collect()
+        self.state.particles.pos.iter().zip(&self.state.particles.vel).map(|(p, v)| *p - *v * ticks).collect()
     }
     /// Displacement over the last substep (px); interactors: this tick's move.
     pub fn displacements(&self) -> &[Vec2] {
-        &self.particles.vel
+        &self.state.particles.vel
     }
     pub fn material_ids(&self) -> &[MaterialId] {
-        &self.particles.material
+        &self.state.particles.material
     }
     /// Phase of each material id (index with `material_ids()`).
     pub fn phases(&self) -> Vec<Phase> {
         self.table.iter().map(|(_, m)| m.phase).collect()
     }
     pub fn temperatures(&self) -> &[f32] {
-        &self.particles.temperature
+        &self.state.particles.temperature
     }
     pub fn enthalpies(&self) -> &[f32] {
-        &self.particles.enthalpy
+        &self.state.particles.enthalpy
     }
     pub fn biases(&self) -> &[f32] {
-        &self.particles.bias
+        &self.state.particles.bias
     }
     pub fn uvs(&self) -> &[Vec2] {
-        &self.particles.uv
+        &self.state.particles.uv
     }
     pub fn events(&self) -> &TickEvents {
-        &self.events
+        &self.state.events
     }
     pub fn foam_events(&self) -> &[Foam] {
-        &self.events.foam
+        &self.state.events.foam
     }
     pub fn reaction_counts(&self) -> &[u32] {
-        &self.events.reactions
+        &self.state.events.reactions
     }
     pub fn explosions(&self) -> &[Explosion] {
-        &self.events.explosions
+        &self.state.events.explosions
     }
     pub fn slot(&self, h: Handle) -> Option<usize> {
-        self.particles.handles.slot(h)
+        self.state.particles.handles.slot(h)
     }
     pub fn position(&self, h: Handle) -> Option<Vec2> {
-        self.slot(h).map(|s| self.particles.pos[s])
+        self.slot(h).map(|s| self.state.particles.pos[s])
     }
     pub fn material_of(&self, h: Handle) -> Option<MaterialId> {
-        self.slot(h).map(|s| self.particles.material[s])
+        self.slot(h).map(|s| self.state.particles.material[s])
     }
     /// The handle of the particle now in `slot`.
     pub fn handle_at(&self, slot: usize) -> Option<Handle> {
-        self.particles.handle.get(slot).map(|&i| self.particles.handles.handle_of_index(i))
+        self.state.particles.handle.get(slot).map(|&i| self.state.particles.handles.handle_of_index(i))
     }
 }

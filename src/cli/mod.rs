@@ -1,0 +1,5 @@
+//! The command line's subcommands that need more than a few lines: headless play and replay.
+
+pub mod frames;
+pub mod play;
+pub mod replay;

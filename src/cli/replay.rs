@@ -1,0 +1,362 @@
+//! `magmaflow replay`: a replay file or a folder of regression cases, played headless:
+//! verified, sync-tested, traced, rendered, snapshotted, dumped or re-recorded.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use magmaflow::game::Game;
+use magmaflow::replay::corpus::{self, CaseResult};
+use magmaflow::replay::snapshot::write_atomically;
+use magmaflow::replay::{Loaded, Snapshot, Trace, VerifyOpts, dump_text, locate, open, verify};
+use magmaflow::sim::MaterialTable;
+
+use super::frames::FrameWriter;
+
+#[derive(clap::Args)]
+pub struct ReplayArgs {
+    /// A replay file, or a folder of regression cases (`NAME.replay` + `NAME.expect.ron`).
+    pub path: PathBuf,
+    /// Play without a window (the only mode built so far).
+    #[arg(long)]
+    pub headless: bool,
+    /// Check every checkpoint hash and the end; exit 1 on a mismatch, naming where.
+    #[arg(long)]
+    pub verify: bool,
+    /// Stop after this many frames.
+    #[arg(long)]
+    pub until: Option<u64>,
+    /// Every frame, roll back N frames, run them again and compare every state (GGRS-style).
+    #[arg(long, value_name = "N")]
+    pub synctest: Option<u32>,
+    /// Write a PNG of every `--every`-th frame into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub render_out: Option<PathBuf>,
+    /// Frames between `--render-out` images and `--trace` lines.
+    #[arg(long, default_value_t = 60)]
+    pub every: u64,
+    /// Write the stats object as a JSON line every `--every` frames.
+    #[arg(long, value_name = "FILE")]
+    pub trace: Option<PathBuf>,
+    /// Print the final state as one JSON object.
+    #[arg(long)]
+    pub stats_json: bool,
+    /// Write the state at frame TICK of this build and of a one-thread run into DIR, as text.
+    #[arg(long, num_args = 2, value_names = ["TICK", "DIR"])]
+    pub dump_at: Option<Vec<String>>,
+    /// Save the whole game state after frame TICK to FILE.
+    #[arg(long, num_args = 2, value_names = ["TICK", "FILE"])]
+    pub snapshot_at: Option<Vec<String>>,
+    /// Start from a snapshot saved with `--snapshot-at` (its frame of this replay).
+    #[arg(long, value_name = "FILE")]
+    pub from_snapshot: Option<PathBuf>,
+    /// Play on this level file instead of the one the replay names.
+    #[arg(long, value_name = "FILE")]
+    pub level: Option<PathBuf>,
+    /// Play even if the level, materials or settings changed since recording (no verifying).
+    #[arg(long)]
+    pub force: bool,
+    /// Folder or case: write the results as JUnit XML.
+    #[arg(long, value_name = "FILE")]
+    pub junit: Option<PathBuf>,
+    /// Re-record the checkpoint hashes from the inputs on this build, where the expectations
+    /// still hold (after a deliberate change to the simulation).
+    #[arg(long)]
+    pub rehash: bool,
+}
+
+pub fn run(args: ReplayArgs, materials: MaterialTable) -> ExitCode {
+    if !args.headless && !args.rehash && !args.path.is_dir() {
+        eprintln!("magmaflow replay: playing in a window is not built yet; add --headless");
+        return ExitCode::from(2);
+    }
+    if args.rehash {
+        return rehash(&args.path, &materials);
+    }
+    if args.path.is_dir() {
+        return run_corpus(&args, &materials);
+    }
+    match open(&args.path, &materials, args.level.as_deref(), args.force) {
+        Ok(loaded) => play(&args, loaded),
+        Err(e) => {
+            eprintln!("{e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run_corpus(args: &ReplayArgs, materials: &MaterialTable) -> ExitCode {
+    let cases = match corpus::cases(&args.path) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let results: Vec<CaseResult> = cases
+        .iter()
+        .map(|c| {
+            let r = corpus::run_case(c, materials);
+            println!("{}", r.line());
+            r
+        })
+        .collect();
+    let failed = results.iter().filter(|r| !r.passed()).count();
+    println!("replays: {} passed, {failed} failed", results.len() - failed);
+    if let Some(path) = &args.junit
+        && let Err(e) = write_atomically(path, corpus::junit(&results).as_bytes())
+    {
+        eprintln!("magmaflow replay: cannot write {}: {e}", path.display());
+        return ExitCode::FAILURE;
+    }
+    if failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE }
+}
+
+fn rehash(path: &Path, materials: &MaterialTable) -> ExitCode {
+    let cases = match corpus::cases(path) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let mut ok = true;
+    for case in cases {
+        match corpus::rehash_case(&case, materials) {
+            Ok(line) => println!("{line}"),
+            Err(e) => {
+                println!("{e}");
+                ok = false;
+            }
+        }
+    }
+    if ok { ExitCode::SUCCESS } else { ExitCode::FAILURE }
+}
+
+/// A number-and-path option pair (`--dump-at TICK DIR`), checked as usage.
+fn tick_and_path(opt: &str, v: &Option<Vec<String>>) -> Result<Option<(u64, PathBuf)>, String> {
+    let Some(v) = v else { return Ok(None) };
+    let tick = v[0].parse().map_err(|_| format!("{opt}: {:?} is not a frame count", v[0]))?;
+    Ok(Some((tick, PathBuf::from(&v[1]))))
+}
+
+fn play(args: &ReplayArgs, loaded: Loaded) -> ExitCode {
+    for f in &loaded.forced {
+        eprintln!("{}: warning: {f} (playing anyway, not verifying)", loaded.file);
+    }
+    let (dump_at, snapshot_at) = match (
+        tick_and_path("--dump-at", &args.dump_at),
+        tick_and_path("--snapshot-at", &args.snapshot_at),
+    ) {
+        (Ok(d), Ok(s)) => (d, s),
+        (Err(e), _) | (_, Err(e)) => {
+            eprintln!("magmaflow replay: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let inputs = loaded.replay.inputs();
+    let mut game = Game::new(&loaded.level, loaded.materials.clone());
+    let start = match &args.from_snapshot {
+        Some(path) => match load_snapshot(path, &loaded, &mut game) {
+            Ok(frame) => frame,
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::from(2);
+            }
+        },
+        None => 0,
+    };
+    let mut trace = match args.trace.as_deref().map(|p| Trace::create(p, args.every)).transpose() {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("magmaflow replay: cannot write the trace: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let mut frames_out =
+        match args.render_out.as_deref().map(|dir| FrameWriter::new(dir, args.every)).transpose() {
+            Ok(f) => f,
+            Err(e) => {
+                eprintln!("magmaflow replay: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+    let stop = args.until.unwrap_or(u64::MAX).min(inputs.len() as u64);
+    let bar = progress(stop.saturating_sub(start));
+    let mut snapshot_error = None;
+    let mut after = |frame: u64, game: &mut Game| {
+        bar.inc(1);
+        if let Some(t) = trace.as_mut() {
+            t.after_frame(frame, game);
+        }
+        if let Some(f) = frames_out.as_mut() {
+            f.after_frame(frame, game);
+        }
+        if let Some((at, path)) = &snapshot_at
+            && *at == frame
+        {
+            let snap = Snapshot {
+                level_hash: loaded.level.content_hash,
+                materials_hash: loaded.replay.header.materials_hash,
+                frame,
+                state: game.state(),
+            };
+            snapshot_error = snap.save(path).err().map(|e| format!("cannot write {}: {e}", path.display()));
+        }
+    };
+    let (checkpoints, end) = if args.verify && loaded.forced.is_empty() {
+        (loaded.replay.checkpoints.as_slice(), loaded.replay.end)
+    } else {
+        (&[][..], None)
+    };
+    let opts = VerifyOpts { until: args.until, synctest: args.synctest, after_frame: &mut after };
+    let verdict = verify(&mut game, &inputs, start, checkpoints, end, opts);
+    bar.finish_and_clear();
+    let write_errors = [
+        snapshot_error,
+        trace.map(Trace::finish).and_then(|r| r.err()).map(|e| format!("trace: {e}")),
+        frames_out.and_then(FrameWriter::finish),
+    ];
+    for e in write_errors.iter().flatten() {
+        eprintln!("magmaflow replay: {e}");
+    }
+    if let Some((at, dir)) = &dump_at
+        && let Err(e) = dump_both(&loaded, &inputs, *at, dir)
+    {
+        eprintln!("magmaflow replay: --dump-at: {e}");
+        return ExitCode::FAILURE;
+    }
+    let ok = report(&loaded, &verdict, &inputs, &mut game, args);
+    if args.stats_json {
+        match serde_json::to_string(&game.stats()) {
+            Ok(json) => println!("{json}"),
+            Err(e) => eprintln!("cannot encode stats: {e}"),
+        }
+    }
+    if ok && write_errors.iter().all(Option::is_none) { ExitCode::SUCCESS } else { ExitCode::FAILURE }
+}
+
+/// Prints the verdict; on a checkpoint mismatch, locates it by re-running from the last good
+/// checkpoint on this build and on one thread in lockstep.
+fn report(
+    loaded: &Loaded,
+    verdict: &magmaflow::replay::Verdict,
+    inputs: &[magmaflow::input::InputFrame],
+    game: &mut Game,
+    args: &ReplayArgs,
+) -> bool {
+    if let Some(s) = &verdict.sync {
+        println!("{}: sync test failed: the re-run {s}", loaded.file);
+        return false;
+    }
+    let Some(m) = &verdict.mismatch else {
+        let what = if args.verify && loaded.forced.is_empty() {
+            format!("verified {} checkpoints", verdict.checkpoints_checked)
+        } else {
+            "played".to_string()
+        };
+        let cut = if loaded.replay.end.is_none() { " (the recording was cut short)" } else { "" };
+        println!(
+            "{}: {what} over {} frames{cut}, state hash {:016x}",
+            loaded.file,
+            verdict.frames,
+            game.state_hash()
+        );
+        return true;
+    };
+    println!(
+        "{}: checkpoint at frame {} differs: {:016x}, recorded {:016x}; the last good checkpoint is frame {}",
+        loaded.file, m.frame, m.got, m.recorded, m.last_good
+    );
+    if let Some((frame, state)) = &verdict.last_good_state {
+        match locate_against_one_thread(loaded, state, inputs, (*frame, m.frame)) {
+            Some(l) => {
+                println!("  this build at {} threads and at 1 thread: {l}", rayon::current_num_threads())
+            }
+            None => println!(
+                "  this build gives the same states at {} threads and at 1 thread from frame {frame} to {}: the recording comes from another build, level or settings (`replay --rehash` re-records on purpose)",
+                rayon::current_num_threads(),
+                m.frame
+            ),
+        }
+    }
+    false
+}
+
+fn locate_against_one_thread(
+    loaded: &Loaded,
+    state: &magmaflow::game::GameState,
+    inputs: &[magmaflow::input::InputFrame],
+    span: (u64, u64),
+) -> Option<magmaflow::replay::Located> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().ok()?;
+    let mut a = Game::new(&loaded.level, loaded.materials.clone());
+    let mut b = Game::new(&loaded.level, loaded.materials.clone());
+    a.restore(state).ok()?;
+    b.restore(state).ok()?;
+    locate(
+        &mut a,
+        &mut b,
+        inputs,
+        span,
+        &mut |g, f| g.step(f),
+        &mut |g, f| pool.install(|| g.step(f)),
+        &mut |_, _| {},
+    )
+}
+
+/// Writes the state after frame `at` of this build and of a one-thread run into `dir`.
+fn dump_both(
+    loaded: &Loaded,
+    inputs: &[magmaflow::input::InputFrame],
+    at: u64,
+    dir: &Path,
+) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().map_err(|e| e.to_string())?;
+    let threads = rayon::current_num_threads();
+    let runs: [(String, &dyn Fn(&mut Game, magmaflow::input::InputFrame)); 2] = [
+        (format!("threads-{threads}.txt"), &|g, f| g.step(f)),
+        ("threads-1.txt".to_string(), &|g, f| pool.install(|| g.step(f))),
+    ];
+    for (name, step) in runs {
+        let mut game = Game::new(&loaded.level, loaded.materials.clone());
+        inputs.iter().take(at as usize).for_each(|f| step(&mut game, *f));
+        let path = dir.join(name);
+        write_atomically(&path, dump_text(&mut game).as_bytes())
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn load_snapshot(path: &Path, loaded: &Loaded, game: &mut Game) -> Result<u64, String> {
+    let snap = Snapshot::load(path).map_err(|e| e.to_string())?;
+    let file = path.display();
+    if snap.level_hash != loaded.level.content_hash
+        || snap.materials_hash != loaded.replay.header.materials_hash
+    {
+        return Err(format!(
+            "{file}: the snapshot was taken on another level or material table than this replay's"
+        ));
+    }
+    if snap.frame > loaded.replay.frames() {
+        return Err(format!(
+            "{file}: the snapshot is at frame {}, past the replay's {}",
+            snap.frame,
+            loaded.replay.frames()
+        ));
+    }
+    game.restore(&snap.state).map_err(|e| format!("{file}: {e}"))?;
+    Ok(snap.frame)
+}
+
+/// A progress bar on stderr (ticks, ticks per second, ETA), drawn only on a terminal.
+pub fn progress(len: u64) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} ticks, {per_sec}, ETA {eta}") {
+        bar.set_style(style);
+    }
+    bar
+}

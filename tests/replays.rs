@@ -1,0 +1,115 @@
+//! Replays as the regression suite: the corpus in `tests/replays/` verifies at 1 and 2 threads;
+//! snapshots continue with the uninterrupted run's hashes; the divergence locator names the tick
+//! and the array of a one-ulp change; each shipped level's hash at tick 600 is pinned.
+
+mod common;
+
+use magmaflow::game::Game;
+use magmaflow::input::InputFrame;
+use magmaflow::level::Level;
+use magmaflow::replay::corpus::{cases, run_case};
+use magmaflow::replay::{Snapshot, locate};
+
+fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool").install(f)
+}
+
+#[test]
+fn the_regression_corpus_verifies_at_1_and_2_threads() {
+    let dir = common::repo_path("tests/replays");
+    let cases = cases(&dir).expect("the corpus is there");
+    assert!(cases.len() >= 3, "the corpus lost cases: {cases:?}");
+    for threads in [1, 2] {
+        let results: Vec<_> = on_threads(threads, || cases.iter().map(|c| run_case(c, &common::materials())).collect());
+        for r in &results {
+            assert!(r.passed(), "at {threads} threads: {}", r.line());
+            assert!(r.checkpoints >= 9 && r.checks >= 6, "{} checked too little: {}", r.name, r.line());
+        }
+    }
+}
+
+/// A small level with heat, reactions, sleepers and a moving ship: a water lake that settles
+/// and falls asleep, a magma pool that sizzles where it meets it, and ice on a shelf.
+fn busy_level() -> Game {
+    let text = r#"(version: 1, name: "busy", size: (320, 200), base: Solid,
+        walls: [Carve(points: [(8, 8), (312, 8), (312, 192), (8, 192)]),
+                Solid(points: [(200, 120), (300, 120), (300, 126), (200, 126)])],
+        ship_start: (60, 40),
+        pools: [(material: "water", shape: Rect(min: (10, 150), max: (150, 190)), spacing: 4.0),
+                (material: "magma", shape: Rect(min: (160, 150), max: (200, 190)), spacing: 4.0),
+                (material: "ice", shape: Rect(min: (220, 100), max: (280, 118)), spacing: 4.0)])"#;
+    let level = Level::parse(text, "busy.ron", &common::material_names()).expect("the test level is valid");
+    Game::new(&level, common::materials())
+}
+
+/// The ship circles for the first 600 ticks, then rests so the lake can sleep.
+fn busy_input(tick: u64) -> InputFrame {
+    if tick < 600 { common::scripted_input(tick, 0) } else { InputFrame::NEUTRAL }
+}
+
+#[test]
+fn a_snapshot_file_continues_with_the_uninterrupted_hashes_at_ticks_0_1_137_and_5000() {
+    const AT: [u64; 4] = [0, 1, 137, 5_000];
+    const AFTER: u64 = 120;
+    let mut game = busy_level();
+    let mut saved = Vec::new();
+    let mut hashes = Vec::new();
+    let (mut reacted, mut max_sleeping) = (false, 0);
+    for tick in 0..=AT[3] + AFTER {
+        if AT.contains(&tick) {
+            let snap = Snapshot { level_hash: 0, materials_hash: 0, frame: tick, state: game.state() };
+            saved.push((tick, snap.to_bytes()));
+        }
+        game.step(busy_input(tick));
+        hashes.push(game.state_hash());
+        reacted |= game.particles().reaction_counts().iter().any(|&c| c > 0);
+        max_sleeping = max_sleeping.max(game.particles().sleepers());
+    }
+    assert!(reacted, "the test level should react (magma meeting water)");
+    assert!(max_sleeping > 100, "the test level should have sleepers, had at most {max_sleeping}");
+    for (tick, bytes) in saved {
+        let snap = Snapshot::from_bytes(&bytes, "snapshot").expect("a snapshot reads back");
+        let mut resumed = busy_level();
+        resumed.restore(&snap.state).expect("a snapshot of this level restores");
+        for t in tick..tick + AFTER {
+            resumed.step(busy_input(t));
+            assert_eq!(resumed.state_hash(), hashes[t as usize], "resumed at tick {tick}, tick {t} differs");
+        }
+    }
+}
+
+#[test]
+fn the_locator_names_the_tick_and_the_array_of_a_one_ulp_change() {
+    const T: u64 = 47;
+    let inputs: Vec<InputFrame> = (0..120).map(|t| common::scripted_input(t, 0)).collect();
+    let mut a = common::shipped_game("01_water_cave.ron");
+    let mut b = common::shipped_game("01_water_cave.ron");
+    let mut nudge = |frame: u64, g: &mut Game| {
+        if frame == T {
+            let mut s = g.state();
+            let p = &mut s.sim.positions_mut()[100];
+            p.x = p.x.next_up();
+            g.restore(&s).expect("the nudged state restores");
+        }
+    };
+    let found = locate(&mut a, &mut b, &inputs, (0, 120), &mut |g, f| g.step(f), &mut |g, f| g.step(f), &mut nudge)
+        .expect("a one-ulp change is found");
+    assert_eq!(found.frame, T);
+    assert_eq!(found.diffs.len(), 1, "{found}");
+    assert_eq!((found.diffs[0].part.as_str(), found.diffs[0].differing), ("particles.pos", 1), "{found}");
+}
+
+#[test]
+fn each_shipped_level_hashes_as_pinned_at_tick_600() {
+    // Re-mint after a deliberate change to the simulation or the game (print the new values
+    // with `magmaflow play --headless --ticks 600 --stats-json LEVEL`), and say why in the
+    // commit: an unexplained change here is a determinism or behaviour regression.
+    let pinned = [("01_water_cave.ron", "c2c6d1f06a1d26e7"), ("02_magma_cave.ron", "5046f700a1d83f77")];
+    for (level, hash) in pinned {
+        let mut game = common::shipped_game(level);
+        for _ in 0..600 {
+            game.step(InputFrame::NEUTRAL);
+        }
+        assert_eq!(format!("{:016x}", game.state_hash()), hash, "{level} at tick 600");
+    }
+}
