@@ -107,6 +107,8 @@ enum BenchTarget {
     Field,
     /// The render graph: time per pass at 1280x720 and 1920x1080.
     Render,
+    /// Headless replay of each shipped level: ticks per second, replay size per minute.
+    Replay,
 }
 
 fn main() -> ExitCode {
@@ -292,6 +294,11 @@ fn bench(
                 ))
             }
         }
+        BenchTarget::Replay => shipped_levels().and_then(|levels| {
+            let table = materials().ok_or("the material table does not load")?;
+            let rows = cli::bench_replay::run(&levels, &table, &threads)?;
+            report(&rows, json, || cli::bench_replay::markdown(&rows))
+        }),
         BenchTarget::Render => magmaflow::render::bench::run(frames, &magmaflow::render::bench::SIZES)
             .map_err(|e| e.to_string())
             .and_then(|rows| {
@@ -336,6 +343,15 @@ fn report<T: serde::Serialize>(
     } else {
         Ok(table())
     }
+}
+
+/// `levels/*.ron`, sorted.
+fn shipped_levels() -> Result<Vec<PathBuf>, String> {
+    let entries = std::fs::read_dir("levels").map_err(|e| format!("levels/: {e} (run from the repository root)"))?;
+    let mut levels: Vec<PathBuf> =
+        entries.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "ron")).collect();
+    levels.sort();
+    Ok(levels)
 }
 
 fn parse_size(text: &str) -> Option<[u32; 2]> {

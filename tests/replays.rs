@@ -28,23 +28,23 @@ fn the_regression_corpus_verifies_at_1_and_2_threads() {
     }
 }
 
-/// A small level with heat, reactions, sleepers and a moving ship: a water lake that settles
-/// and falls asleep, a magma pool that sizzles where it meets it, and ice on a shelf.
+/// A small level with heat, reactions, sleepers and a moving ship: a lake that settles and
+/// falls asleep, ice in it exchanging heat, and explosives that detonate where they land.
 fn busy_level() -> Game {
     let text = r#"(version: 1, name: "busy", size: (320, 200), base: Solid,
-        walls: [Carve(points: [(8, 8), (312, 8), (312, 192), (8, 192)]),
-                Solid(points: [(200, 120), (300, 120), (300, 126), (200, 126)])],
+        walls: [Carve(points: [(8, 8), (312, 8), (312, 192), (8, 192)])],
         ship_start: (60, 40),
-        pools: [(material: "water", shape: Rect(min: (10, 150), max: (150, 190)), spacing: 4.0),
-                (material: "magma", shape: Rect(min: (160, 150), max: (200, 190)), spacing: 4.0),
-                (material: "ice", shape: Rect(min: (220, 100), max: (280, 118)), spacing: 4.0)])"#;
+        pools: [(material: "water", shape: Rect(min: (10, 150), max: (200, 190)), spacing: 4.0),
+                (material: "ice", shape: Rect(min: (60, 130), max: (110, 146)), spacing: 4.0),
+                (material: "explosive", shape: Rect(min: (250, 40), max: (270, 56)), spacing: 4.0)])"#;
     let level = Level::parse(text, "busy.ron", &common::material_names()).expect("the test level is valid");
     Game::new(&level, common::materials())
 }
 
-/// The ship circles for the first 600 ticks, then rests so the lake can sleep.
+/// The ship circles for the first 600 ticks, rests so the lake can sleep, and flies again from
+/// tick 5,000 on (waking what it touches).
 fn busy_input(tick: u64) -> InputFrame {
-    if tick < 600 { common::scripted_input(tick, 0) } else { InputFrame::NEUTRAL }
+    if !(600..5_000).contains(&tick) { common::scripted_input(tick, 0) } else { InputFrame::NEUTRAL }
 }
 
 #[test]
@@ -54,7 +54,7 @@ fn a_snapshot_file_continues_with_the_uninterrupted_hashes_at_ticks_0_1_137_and_
     let mut game = busy_level();
     let mut saved = Vec::new();
     let mut hashes = Vec::new();
-    let (mut reacted, mut max_sleeping) = (false, 0);
+    let (mut detonated, mut max_sleeping, mut heat) = (0, 0, false);
     for tick in 0..=AT[3] + AFTER {
         if AT.contains(&tick) {
             let snap = Snapshot { level_hash: 0, materials_hash: 0, frame: tick, state: game.state() };
@@ -62,11 +62,13 @@ fn a_snapshot_file_continues_with_the_uninterrupted_hashes_at_ticks_0_1_137_and_
         }
         game.step(busy_input(tick));
         hashes.push(game.state_hash());
-        reacted |= game.particles().reaction_counts().iter().any(|&c| c > 0);
+        detonated += game.particles().explosions().len();
         max_sleeping = max_sleeping.max(game.particles().sleepers());
+        heat |= game.particles().temperatures().iter().any(|&t| t > -10.0 && t < 19.5);
     }
-    assert!(reacted, "the test level should react (magma meeting water)");
-    assert!(max_sleeping > 100, "the test level should have sleepers, had at most {max_sleeping}");
+    assert!(detonated > 10, "the explosives should detonate, {detonated} did");
+    assert!(heat, "the ice and the water should exchange heat");
+    assert!(max_sleeping > 300, "the lake should fall asleep, at most {max_sleeping} particles slept");
     for (tick, bytes) in saved {
         let snap = Snapshot::from_bytes(&bytes, "snapshot").expect("a snapshot reads back");
         let mut resumed = busy_level();

@@ -16,7 +16,7 @@ pub const SNAPSHOT_VERSION: u32 = 1;
 /// The largest snapshot file read, bytes.
 pub const MAX_SNAPSHOT_BYTES: u64 = 512 << 20;
 
-#[derive(Serialize, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 pub struct Snapshot {
     pub level_hash: u64,
     pub materials_hash: u64,
