@@ -347,9 +347,12 @@ fn report<T: serde::Serialize>(
 
 /// `levels/*.ron`, sorted.
 fn shipped_levels() -> Result<Vec<PathBuf>, String> {
-    let entries = std::fs::read_dir("levels").map_err(|e| format!("levels/: {e} (run from the repository root)"))?;
-    let mut levels: Vec<PathBuf> =
-        entries.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "ron")).collect();
+    let entries =
+        std::fs::read_dir("levels").map_err(|e| format!("levels/: {e} (run from the repository root)"))?;
+    let mut levels: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "ron"))
+        .collect();
     levels.sort();
     Ok(levels)
 }

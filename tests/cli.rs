@@ -205,9 +205,16 @@ fn a_recorded_replay_verifies_and_a_changed_hash_is_named() {
     let dir = scratch("verify");
     let replay = record_fly(&dir);
     let text = std::fs::read_to_string(&replay).unwrap();
-    assert_eq!(text.lines().filter(|l| l.starts_with("h ")).count(), 5, "a checkpoint every 60 frames:\n{text}");
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("h ")).count(),
+        5,
+        "a checkpoint every 60 frames:\n{text}"
+    );
     assert!(text.lines().last().unwrap().starts_with("end 300 "), "{text}");
-    assert!(!std::path::Path::new(&format!("{replay}.part")).exists(), "the .part file is renamed into place");
+    assert!(
+        !std::path::Path::new(&format!("{replay}.part")).exists(),
+        "the .part file is renamed into place"
+    );
 
     let out = magmaflow(&["replay", &replay, "--headless", "--verify"]);
     assert!(out.status.success(), "{}{}", stdout(&out), stderr(&out));
@@ -216,13 +223,17 @@ fn a_recorded_replay_verifies_and_a_changed_hash_is_named() {
 
     // The third checkpoint's hash changed: verify names it and the last good one, and says
     // this build agrees with itself at 1 thread (so the recording is what changed).
-    let line = text.lines().find(|l| l.starts_with("h 180 ")).unwrap();
+    let line = text.lines().filter(|l| l.starts_with("h ")).nth(2).unwrap();
     let bad = dir.join("bad.replay");
-    std::fs::write(&bad, text.replace(line, "h 180 0123456789abcdef")).unwrap();
+    std::fs::write(&bad, text.replace(line, "h 0123456789abcdef")).unwrap();
     let out = magmaflow(&["replay", bad.to_str().unwrap(), "--headless", "--verify"]);
     assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
     let said = stdout(&out);
-    assert!(said.contains("checkpoint at frame 180 differs") && said.contains("the last good checkpoint is frame 120"), "{said}");
+    assert!(
+        said.contains("checkpoint at frame 180 differs")
+            && said.contains("the last good checkpoint is frame 120"),
+        "{said}"
+    );
     assert!(said.contains("the same states at") && said.contains("from frame 120 to 180"), "{said}");
 }
 
@@ -232,10 +243,18 @@ fn bad_replays_exit_2_with_one_line_naming_the_file() {
     let replay = record_fly(&dir);
     let text = std::fs::read_to_string(&replay).unwrap();
     let cases = [
-        ("truncated.replay", text.lines().take(4).collect::<Vec<_>>().join("\n"), "ends before the header's `level_hash`"),
+        (
+            "truncated.replay",
+            text.lines().take(4).collect::<Vec<_>>().join("\n"),
+            "ends before the header's `level_hash`",
+        ),
         ("foreign.replay", "\u{89}PNG\r\n".to_string(), "not a magmaflow replay"),
-        ("newer.replay", text.replacen("magmaflow-replay 1", "magmaflow-replay 9", 1), "newer than this build reads"),
-        ("corrupt.replay", text.replacen("r 60 0 0 0 0 0", "r 60 0 0 zz 0 0", 1), "aim_x \"zz\""),
+        (
+            "newer.replay",
+            text.replacen("magmaflow-replay 1", "magmaflow-replay 9", 1),
+            "newer than this build reads",
+        ),
+        ("corrupt.replay", text.replacen("r 0 0 0 0 0 0", "r 0 0 0 zz 0 0", 1), "aim_x \"zz\""),
         (
             "other-level.replay",
             text.replacen("levels/01_water_cave.ron", "levels/02_magma_cave.ron", 1),
@@ -255,7 +274,10 @@ fn bad_replays_exit_2_with_one_line_naming_the_file() {
     let path = dir.join("other-level.replay");
     let out = magmaflow(&["replay", path.to_str().unwrap(), "--headless", "--verify", "--force"]);
     assert!(out.status.success(), "{}", stderr(&out));
-    assert!(stderr(&out).contains("playing anyway, not verifying") && stdout(&out).contains("played over 300 frames"));
+    assert!(
+        stderr(&out).contains("playing anyway, not verifying")
+            && stdout(&out).contains("played over 300 frames")
+    );
 }
 
 #[test]
@@ -265,12 +287,24 @@ fn a_snapshot_resumes_a_replay_and_the_sync_test_and_trace_run() {
     let snap = dir.join("at137.snap").display().to_string();
     let out = magmaflow(&["replay", &replay, "--headless", "--verify", "--snapshot-at", "137", &snap]);
     assert!(out.status.success(), "{}", stderr(&out));
-    let out = magmaflow(&["replay", &replay, "--headless", "--verify", "--from-snapshot", &snap, "--stats-json"]);
+    let out =
+        magmaflow(&["replay", &replay, "--headless", "--verify", "--from-snapshot", &snap, "--stats-json"]);
     assert!(out.status.success(), "{}{}", stdout(&out), stderr(&out));
     assert!(stdout(&out).contains("verified 3 checkpoints over 300 frames"), "{}", stdout(&out));
 
     let trace = dir.join("trace.jsonl").display().to_string();
-    let out = magmaflow(&["replay", &replay, "--headless", "--verify", "--synctest", "2", "--trace", &trace, "--every", "100"]);
+    let out = magmaflow(&[
+        "replay",
+        &replay,
+        "--headless",
+        "--verify",
+        "--synctest",
+        "2",
+        "--trace",
+        &trace,
+        "--every",
+        "100",
+    ]);
     assert!(out.status.success(), "{}{}", stdout(&out), stderr(&out));
     let lines: Vec<serde_json::Value> =
         std::fs::read_to_string(&trace).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
@@ -291,11 +325,20 @@ fn a_snapshot_resumes_a_replay_and_the_sync_test_and_trace_run() {
 fn a_replay_folder_prints_a_line_per_case_a_summary_and_junit() {
     let dir = scratch("corpus");
     let replay = record_fly(&dir);
-    std::fs::write(dir.join("fly.expect.ron"), "(checks: [(stat: \"particles.by_material.water.count\", min: 99999)])").unwrap();
+    std::fs::write(
+        dir.join("fly.expect.ron"),
+        "(checks: [(stat: \"particles.by_material.water.count\", min: 99999)])",
+    )
+    .unwrap();
     let junit = dir.join("junit.xml").display().to_string();
     let out = magmaflow(&["replay", "--verify", dir.to_str().unwrap(), "--junit", &junit]);
     assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
-    assert!(stdout(&out).contains("FAIL fly: particles.by_material.water.count is 6005 at the end, expected 99999..="), "{}", stdout(&out));
+    assert!(
+        stdout(&out)
+            .contains("FAIL fly: particles.by_material.water.count is 6005 at the end, expected 99999..="),
+        "{}",
+        stdout(&out)
+    );
     assert!(stdout(&out).contains("replays: 0 passed, 1 failed"));
     assert!(std::fs::read_to_string(&junit).unwrap().contains("failures=\"1\""));
     // Re-recording never hides a failing expectation: the replay is left as it was.

@@ -20,7 +20,8 @@ fn the_regression_corpus_verifies_at_1_and_2_threads() {
     let cases = cases(&dir).expect("the corpus is there");
     assert!(cases.len() >= 3, "the corpus lost cases: {cases:?}");
     for threads in [1, 2] {
-        let results: Vec<_> = on_threads(threads, || cases.iter().map(|c| run_case(c, &common::materials())).collect());
+        let results: Vec<_> =
+            on_threads(threads, || cases.iter().map(|c| run_case(c, &common::materials())).collect());
         for r in &results {
             assert!(r.passed(), "at {threads} threads: {}", r.line());
             assert!(r.checkpoints >= 9 && r.checks >= 6, "{} checked too little: {}", r.name, r.line());
@@ -94,8 +95,9 @@ fn the_locator_names_the_tick_and_the_array_of_a_one_ulp_change() {
             g.restore(&s).expect("the nudged state restores");
         }
     };
-    let found = locate(&mut a, &mut b, &inputs, (0, 120), &mut |g, f| g.step(f), &mut |g, f| g.step(f), &mut nudge)
-        .expect("a one-ulp change is found");
+    let found =
+        locate(&mut a, &mut b, &inputs, (0, 120), &mut |g, f| g.step(f), &mut |g, f| g.step(f), &mut nudge)
+            .expect("a one-ulp change is found");
     assert_eq!(found.frame, T);
     assert_eq!(found.diffs.len(), 1, "{found}");
     assert_eq!((found.diffs[0].part.as_str(), found.diffs[0].differing), ("particles.pos", 1), "{found}");

@@ -40,7 +40,11 @@ fn pilot(frame: u64) -> InputFrame {
     }
 }
 
-pub fn run(levels: &[PathBuf], table: &MaterialTable, threads: &[usize]) -> Result<Vec<ReplayBenchRow>, String> {
+pub fn run(
+    levels: &[PathBuf],
+    table: &MaterialTable,
+    threads: &[usize],
+) -> Result<Vec<ReplayBenchRow>, String> {
     let dir = std::env::temp_dir().join(format!("magmaflow-bench-replay-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     let mut rows = Vec::new();
@@ -69,9 +73,15 @@ pub fn run(levels: &[PathBuf], table: &MaterialTable, threads: &[usize]) -> Resu
 }
 
 /// Records `FRAMES` frames of `input` on `level` to `path`; returns the file's size.
-fn record(level: &Level, table: &MaterialTable, path: &Path, input: impl Fn(u64) -> InputFrame) -> Result<u64, String> {
+fn record(
+    level: &Level,
+    table: &MaterialTable,
+    path: &Path,
+    input: impl Fn(u64) -> InputFrame,
+) -> Result<u64, String> {
     let mut game = Game::new(level, table.clone());
-    let mut rec = Recorder::create(path, &header_for(level, table, game.particles().config())).map_err(|e| e.to_string())?;
+    let mut rec = Recorder::create(path, &header_for(level, table, game.particles().config()))
+        .map_err(|e| e.to_string())?;
     for f in 0..FRAMES {
         game.step(input(f));
         rec.record(input(f), &mut game).map_err(|e| e.to_string())?;
@@ -101,7 +111,13 @@ pub fn markdown(rows: &[ReplayBenchRow]) -> String {
     for r in rows {
         s += &format!(
             "| {} | {} | {} | {:.0} | {:.1} | {:.0} | {:.0} |\n",
-            r.level, r.particles, r.threads, r.ticks_per_second, r.real_time_factor, r.active_bytes_per_minute, r.quiet_bytes_per_minute
+            r.level,
+            r.particles,
+            r.threads,
+            r.ticks_per_second,
+            r.real_time_factor,
+            r.active_bytes_per_minute,
+            r.quiet_bytes_per_minute
         );
     }
     s

@@ -10,13 +10,16 @@
 //! materials_hash 0d1e2f3a4b5c6d7e      xxh3 of every field of the material table
 //! tick_hz 60
 //! settings 4 9a8b7c6d5e4f3a2b          substeps, and xxh3 of every setting that changes results
-//! r 60 0 0 0 0 0                       a run: COUNT frames of MOVE_X MOVE_Y AIM_X AIM_Y BUTTONS
-//! h 60 c2c6d1f06a1d26e7                the state hash after frame 60 (every 60 frames)
+//! r 0 0 0 0 0 0                        from frame 0 on: MOVE_X MOVE_Y AIM_X AIM_Y BUTTONS
+//! h 2d4ad48a72578380                   the state hash after each 60 frames (frame implied)
+//! r 60 127 0 0 0 0                     from frame 60 on, full right stick
+//! h 860e33962d940bf7
 //! end 600 c2c6d1f06a1d26e7             frames in all and the final state hash
 //! ```
 //!
-//! A frame is one `Game::step` call (paused frames included). Runs are cut at each checkpoint,
-//! so a file cut short loses at most the last second.
+//! A frame is one `Game::step` call (paused frames included). A run is written when the input
+//! changes, so quiet play costs one checkpoint line a second; a file cut short (a crash) holds
+//! every frame up to its last checkpoint, the last run continuing to it.
 
 use std::fmt::Write as _;
 
@@ -75,21 +78,14 @@ impl Replay {
         let mut cps = self.checkpoints.iter().peekable();
         let mut at = 0;
         for (frame, n) in &self.runs {
-            let mut left = *n;
-            // Cut runs at checkpoints, as the recorder does.
-            while left > 0 {
-                let next = cps.peek().map_or(u64::MAX, |(t, _)| *t);
-                let take = left.min(next.saturating_sub(at).max(1));
-                s += &run_line(frame, take);
-                at += take;
-                left -= take;
-                while let Some((t, h)) = cps.next_if(|(t, _)| *t <= at) {
-                    s += &checkpoint_line(*t, *h);
-                }
+            while let Some((_, h)) = cps.next_if(|(t, _)| *t <= at) {
+                s += &checkpoint_line(*h);
             }
+            s += &run_line(frame, at);
+            at += n;
         }
-        for (t, h) in cps {
-            s += &checkpoint_line(*t, *h);
+        for (_, h) in cps {
+            s += &checkpoint_line(*h);
         }
         if let Some((t, h)) = self.end {
             let _ = writeln!(s, "end {t} {h:016x}");
@@ -102,37 +98,55 @@ impl Replay {
         let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
         let header = parse_header(&mut lines, file)?;
         let mut replay = Replay { header, runs: Vec::new(), checkpoints: Vec::new(), end: None };
-        let mut frames = 0u64;
+        // Run starts (frame, input), then the counts once the next start or the end is known.
+        let mut starts: Vec<(u64, InputFrame)> = Vec::new();
         for (n, line) in lines {
             let err = |reason: String| ReplayError::new(file, n, reason);
             if replay.end.is_some() {
                 return Err(err("a line after `end`".into()));
             }
             let mut words = line.split_ascii_whitespace();
+            let checked = replay.checkpoints.len() as u64 * CHECKPOINT_FRAMES;
             match words.next() {
                 None => continue,
                 Some("r") => {
-                    let (frame, count) = parse_run(&mut words).map_err(err)?;
-                    frames = frames.saturating_add(count);
-                    if frames > MAX_FRAMES {
-                        return Err(err(format!("more than {MAX_FRAMES} frames (ten hours)")));
-                    }
-                    replay.runs.push((frame, count));
-                }
-                Some("h") => {
-                    let (t, h) = parse_hash_pair(&mut words).map_err(err)?;
-                    let last = replay.checkpoints.last().map_or(0, |c| c.0);
-                    if t <= last || t > frames {
+                    let (from, frame) = parse_run(&mut words).map_err(err)?;
+                    let after = starts.last().map_or(0, |(f, _)| f + 1);
+                    if from < after.max(checked) || (starts.is_empty() && from != 0) {
                         return Err(err(format!(
-                            "checkpoint at frame {t} out of order (after {last}, {frames} frames read)"
+                            "a run from frame {from} out of order (after {})",
+                            after.max(checked)
                         )));
                     }
-                    replay.checkpoints.push((t, h));
+                    if from > MAX_FRAMES {
+                        return Err(err(format!("more than {MAX_FRAMES} frames (ten hours)")));
+                    }
+                    starts.push((from, frame));
+                }
+                Some("h") => {
+                    let h = words
+                        .next()
+                        .ok_or_else(|| err("missing the hash".into()))
+                        .and_then(|w| parse_hex(w).map_err(err))?;
+                    match starts.last() {
+                        None => return Err(err("a checkpoint before the first run".into())),
+                        Some((f, _)) if *f >= checked + CHECKPOINT_FRAMES => {
+                            return Err(err(format!(
+                                "a checkpoint after frame {} before the run from frame {f}",
+                                checked + CHECKPOINT_FRAMES
+                            )));
+                        }
+                        Some(_) => {}
+                    }
+                    replay.checkpoints.push((checked + CHECKPOINT_FRAMES, h));
                 }
                 Some("end") => {
                     let (t, h) = parse_hash_pair(&mut words).map_err(err)?;
-                    if t != frames {
-                        return Err(err(format!("`end` says {t} frames, the runs hold {frames}")));
+                    let least = starts.last().map_or(0, |(f, _)| f + 1).max(checked);
+                    if t < least || t >= checked + CHECKPOINT_FRAMES {
+                        return Err(err(format!(
+                            "`end` at frame {t} does not fit the runs and checkpoints (frame {least} on)"
+                        )));
                     }
                     replay.end = Some((t, h));
                 }
@@ -142,6 +156,11 @@ impl Replay {
                 return Err(err(format!("unexpected {extra:?} at the end of the line")));
             }
         }
+        // A recording cut short ends at its last checkpoint (or just after its last run).
+        let checked = replay.checkpoints.len() as u64 * CHECKPOINT_FRAMES;
+        let total = replay.end.map_or(starts.last().map_or(0, |(f, _)| f + 1).max(checked), |(t, _)| t);
+        let ends = starts.iter().skip(1).map(|(f, _)| *f).chain([total]);
+        replay.runs = starts.iter().zip(ends).map(|((from, frame), to)| (*frame, to - from)).collect();
         Ok(replay)
     }
 }
@@ -161,12 +180,12 @@ pub(crate) fn header_text(h: &Header) -> String {
     )
 }
 
-pub(crate) fn run_line(f: &InputFrame, count: u64) -> String {
-    format!("r {count} {} {} {} {} {}\n", f.move_x, f.move_y, f.aim_x, f.aim_y, f.buttons)
+pub(crate) fn run_line(f: &InputFrame, from: u64) -> String {
+    format!("r {from} {} {} {} {} {}\n", f.move_x, f.move_y, f.aim_x, f.aim_y, f.buttons)
 }
 
-pub(crate) fn checkpoint_line(frame: u64, hash: u64) -> String {
-    format!("h {frame} {hash:016x}\n")
+pub(crate) fn checkpoint_line(hash: u64) -> String {
+    format!("h {hash:016x}\n")
 }
 
 fn parse_header<'a>(
@@ -239,12 +258,10 @@ fn parse_header<'a>(
     })
 }
 
-fn parse_run<'a>(words: &mut impl Iterator<Item = &'a str>) -> Result<(InputFrame, u64), String> {
+fn parse_run<'a>(words: &mut impl Iterator<Item = &'a str>) -> Result<(u64, InputFrame), String> {
     let mut num = |what: &str| words.next().ok_or_else(|| format!("a run needs {what}"));
-    let count: u64 = num("a count")?.parse().map_err(|_| "the run's count is not a number".to_string())?;
-    if count == 0 {
-        return Err("a run of 0 frames".into());
-    }
+    let from: u64 =
+        num("its first frame")?.parse().map_err(|_| "the run's first frame is not a number".to_string())?;
     let mut axis = |what: &str| -> Result<i8, String> {
         let w = num(what)?;
         match w.parse::<i8>() {
@@ -255,7 +272,7 @@ fn parse_run<'a>(words: &mut impl Iterator<Item = &'a str>) -> Result<(InputFram
     let (move_x, move_y, aim_x, aim_y) = (axis("move_x")?, axis("move_y")?, axis("aim_x")?, axis("aim_y")?);
     let b = num("buttons")?;
     let buttons = b.parse().map_err(|_| format!("buttons {:?} is not a 16-bit number", clip(b)))?;
-    Ok((InputFrame { move_x, move_y, aim_x, aim_y, buttons }, count))
+    Ok((from, InputFrame { move_x, move_y, aim_x, aim_y, buttons }))
 }
 
 fn parse_hash_pair<'a>(words: &mut impl Iterator<Item = &'a str>) -> Result<(u64, u64), String> {
@@ -304,14 +321,8 @@ mod tests {
             end: Some((130, 42)),
         };
         let text = replay.to_text();
-        assert_eq!(
-            Replay::parse(&text, "t.replay").unwrap(),
-            Replay {
-                // The text cuts the first run at the checkpoint.
-                runs: vec![(InputFrame::NEUTRAL, 60), (InputFrame::NEUTRAL, 40), (fire, 20), (fire, 10)],
-                ..replay
-            }
-        );
+        assert!(text.ends_with("r 0 0 0 0 0 0\nh 0000000000000001\nr 100 -127 0 0 5 9\nh ffffffffffffffff\nend 130 000000000000002a\n"), "{text}");
+        assert_eq!(Replay::parse(&text, "t.replay").unwrap(), replay);
     }
 
     #[test]
@@ -323,20 +334,25 @@ mod tests {
             end: Some((60, 1)),
         }
         .to_text();
+        let run = "r 0 0 0 0 0 0\n";
         let cases = [
             (good.replacen("magmaflow-replay 1", "magmaflow-replay 2", 1), "t:1: replay format 2 is newer"),
             ("PK\u{3}\u{4}zip".to_string(), "t:1: not a magmaflow replay"),
             (good.lines().take(3).collect::<Vec<_>>().join("\n"), "t: ends before the header's `level_file`"),
-            (good.replace("r 60 0 0 0 0 0", "r 60 0 0 0 -128 0"), "t:9: aim_y \"-128\" is not an axis value"),
-            (good.replace("h 60", "h 61"), "t:10: checkpoint at frame 61 out of order"),
-            (good.replace("end 60", "end 61"), "t:11: `end` says 61 frames, the runs hold 60"),
-            (good.replace("r 60", "q 60"), "t:9: unknown record \"q\""),
+            (good.replace(run, "r 0 0 0 0 -128 0\n"), "t:9: aim_y \"-128\" is not an axis value"),
+            (good.replace(run, "r 5 0 0 0 0 0\n"), "t:9: a run from frame 5 out of order"),
+            (
+                good.replace(run, &format!("{run}r 70 0 0 0 0 1\n")),
+                "t:11: a checkpoint after frame 60 before the run from frame 70",
+            ),
+            (good.replace("end 60", "end 200"), "t:11: `end` at frame 200 does not fit"),
+            (good.replace(run, "q 0 0 0 0 0 0\n"), "t:9: unknown record \"q\""),
             (
                 good.replace("level_hash 0000000000001234", "level_hash 12zz"),
                 "t:5: \"12zz\" is not a 16-digit hex hash",
             ),
             (good.clone() + "r 1 0 0 0 0 0\n", "t:12: a line after `end`"),
-            (good.replace("r 60", &format!("r {}", MAX_FRAMES + 1)), "t:9: more than"),
+            (good.replace(run, &format!("{run}r {} 0 0 0 0 0\n", MAX_FRAMES + 1)), "t:10: more than"),
         ];
         for (text, want) in cases {
             let e = Replay::parse(&text, "t").unwrap_err().to_string();
@@ -345,7 +361,7 @@ mod tests {
     }
 
     #[test]
-    fn a_recording_cut_short_still_reads() {
+    fn a_recording_cut_short_holds_every_frame_to_its_last_checkpoint() {
         let text = Replay {
             header: header(),
             runs: vec![(InputFrame::NEUTRAL, 120)],
@@ -353,8 +369,8 @@ mod tests {
             end: None,
         }
         .to_text();
-        let cut: String = text.lines().take(11).map(|l| format!("{l}\n")).collect();
+        let cut: String = text.lines().take(10).map(|l| format!("{l}\n")).collect();
         let r = Replay::parse(&cut, "t").unwrap();
-        assert_eq!((r.frames(), r.checkpoints.len(), r.end), (120, 1, None));
+        assert_eq!((r.frames(), r.checkpoints.len(), r.end), (60, 1, None));
     }
 }

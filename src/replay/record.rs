@@ -1,4 +1,4 @@
-//! Recording: the header of the game being played, then each frame's input as it is played,
+//! Recording: the header of the game being played, then a run line whenever the input changes,
 //! into `FILE.part`; a checkpoint hash every 60 frames (each one flushed, so a crash or Ctrl-C
 //! leaves a readable replay of all but the last second in `FILE.part`); `finish` writes the end
 //! and renames `FILE.part` to `FILE`.
@@ -17,7 +17,8 @@ pub struct Recorder {
     out: BufWriter<File>,
     part: PathBuf,
     path: PathBuf,
-    run: Option<(InputFrame, u64)>,
+    /// The input of the run being recorded.
+    last: Option<InputFrame>,
     frames: u64,
 }
 
@@ -57,7 +58,7 @@ impl Recorder {
         let mut out = BufWriter::new(File::create(&part)?);
         out.write_all(header_text(header).as_bytes())?;
         out.flush()?;
-        Ok(Recorder { out, part, path: path.to_path_buf(), run: None, frames: 0 })
+        Ok(Recorder { out, part, path: path.to_path_buf(), last: None, frames: 0 })
     }
 
     /// Where the recording is written until it is finished.
@@ -65,35 +66,23 @@ impl Recorder {
         &self.part
     }
 
-    /// Records `frame`, just given to `game.step`; every 60 frames the run is written with the
-    /// state hash, and flushed.
+    /// Records `frame`, just given to `game.step`: a run line when it differs from the last,
+    /// and every 60 frames the state hash, flushed.
     pub fn record(&mut self, frame: InputFrame, game: &mut Game) -> io::Result<()> {
+        if self.last != Some(frame) {
+            self.out.write_all(run_line(&frame, self.frames).as_bytes())?;
+            self.last = Some(frame);
+        }
         self.frames += 1;
-        match &mut self.run {
-            Some((f, n)) if *f == frame => *n += 1,
-            _ => {
-                self.write_run()?;
-                self.run = Some((frame, 1));
-            }
-        }
         if self.frames.is_multiple_of(CHECKPOINT_FRAMES) {
-            self.write_run()?;
-            self.out.write_all(checkpoint_line(self.frames, game.state_hash()).as_bytes())?;
+            self.out.write_all(checkpoint_line(game.state_hash()).as_bytes())?;
             self.out.flush()?;
-        }
-        Ok(())
-    }
-
-    fn write_run(&mut self) -> io::Result<()> {
-        if let Some((f, n)) = self.run.take() {
-            self.out.write_all(run_line(&f, n).as_bytes())?;
         }
         Ok(())
     }
 
     /// Writes the end (frames and final hash), syncs and renames the file into place.
     pub fn finish(mut self, game: &mut Game) -> io::Result<PathBuf> {
-        self.write_run()?;
         writeln!(self.out, "end {} {:016x}", self.frames, game.state_hash())?;
         self.out.flush()?;
         self.out.get_ref().sync_all()?;
