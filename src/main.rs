@@ -368,7 +368,13 @@ fn play_window(
     frames: Option<u64>,
     record: Option<PathBuf>,
 ) -> ExitCode {
-    match magmaflow::app::run(magmaflow::app::PlayOptions { level, materials, max_frames: frames, record }) {
+    match magmaflow::app::run(magmaflow::app::PlayOptions {
+        level,
+        materials,
+        max_frames: frames,
+        record,
+        replay: None,
+    }) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("magmaflow play: {e}");

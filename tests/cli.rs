@@ -355,4 +355,7 @@ fn options_that_do_nothing_in_a_mode_are_refused() {
     assert_eq!(out.status.code(), Some(2), "--ticks without --headless: {}", stderr(&out));
     let out = magmaflow(&["play", "--headless", "--frames", "5", "levels/01_water_cave.ron"]);
     assert_eq!(out.status.code(), Some(2), "--frames with --headless: {}", stderr(&out));
+    let out = magmaflow(&["replay", "tests/replays/01_fly_the_cave.replay", "--verify"]);
+    assert_eq!(out.status.code(), Some(2), "--verify in a window: {}", stderr(&out));
+    assert!(stderr(&out).contains("--verify needs --headless"), "{}", stderr(&out));
 }

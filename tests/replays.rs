@@ -8,7 +8,7 @@ use magmaflow::game::Game;
 use magmaflow::input::InputFrame;
 use magmaflow::level::Level;
 use magmaflow::replay::corpus::{cases, run_case};
-use magmaflow::replay::{Snapshot, locate};
+use magmaflow::replay::{Player, Snapshot, locate};
 
 fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
     rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool").install(f)
@@ -116,4 +116,38 @@ fn each_shipped_level_hashes_as_pinned_at_tick_600() {
         }
         assert_eq!(format!("{:016x}", game.state_hash()), hash, "{level} at tick 600");
     }
+}
+
+#[test]
+fn the_replay_player_seeks_back_and_forth_onto_the_states_straight_play_reaches() {
+    let inputs: Vec<InputFrame> = (0..1_400).map(busy_input).collect();
+    let mut straight = busy_level();
+    let mut hashes = vec![straight.state_hash()];
+    for f in &inputs {
+        straight.step(*f);
+        hashes.push(straight.state_hash());
+    }
+    let mut game = busy_level();
+    let mut player = Player::new(inputs.clone(), &mut game);
+    for target in [1_300, 250, 700, 1_300, 0, 1_400, 5_000] {
+        player.seek(&mut game, target).expect("a seek within the replay works");
+        let at = target.min(1_400);
+        assert_eq!(player.frame(), at);
+        assert_eq!(game.state_hash(), hashes[at as usize], "seeking to frame {target}");
+    }
+    // Paced play: x2 runs 30 frames in a quarter second; paused runs none; the end stops it.
+    player.seek(&mut game, 130).unwrap();
+    player.faster();
+    assert_eq!((player.speed(), player.advance(&mut game, 0.25)), (2.0, 30));
+    assert_eq!(game.state_hash(), hashes[160]);
+    player.toggle_pause();
+    assert_eq!(player.advance(&mut game, 0.5), 0);
+    assert!(
+        player.status().contains("frame 160 / 1400") && player.status().ends_with("paused"),
+        "{}",
+        player.status()
+    );
+    player.toggle_pause();
+    player.seek(&mut game, 1_390).unwrap();
+    assert_eq!(player.advance(&mut game, 1.0), 10, "the replay ends at its last frame");
 }

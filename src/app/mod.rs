@@ -12,6 +12,7 @@ use winit::keyboard::PhysicalKey;
 use winit::window::{Window, WindowId};
 
 mod overlay;
+mod playback;
 mod scene;
 mod sound;
 
@@ -23,7 +24,7 @@ use crate::game::{Game, TICK_DT};
 use crate::input::{Gamepads, KeyboardState, merge};
 use crate::level::Level;
 use crate::render::{Gpu, RenderError, Renderer};
-use crate::replay::{Recorder, header_for};
+use crate::replay::{Player, Recorder, header_for};
 use crate::sim::MaterialTable;
 use overlay::Overlay;
 
@@ -38,6 +39,8 @@ pub struct PlayOptions {
     pub max_frames: Option<u64>,
     /// Record what is played as a replay to this file.
     pub record: Option<std::path::PathBuf>,
+    /// Play these recorded frames instead of live input, from the given frame on.
+    pub replay: Option<(Vec<crate::input::InputFrame>, u64)>,
 }
 
 #[derive(Debug)]
@@ -82,14 +85,24 @@ struct App {
     accumulator: f32,
     frames: u64,
     recorder: Option<Recorder>,
+    /// Replaying instead of live play.
+    player: Option<Player>,
     error: Option<AppError>,
 }
 
 /// Opens the window and plays until it is closed (or `max_frames` have been shown).
-pub fn run(opts: PlayOptions) -> Result<(), AppError> {
+pub fn run(mut opts: PlayOptions) -> Result<(), AppError> {
     let event_loop = EventLoop::new().map_err(|e| AppError::NoDisplay(e.to_string()))?;
     event_loop.set_control_flow(ControlFlow::Poll);
-    let game = Game::new(&opts.level, opts.materials.clone());
+    let mut game = Game::new(&opts.level, opts.materials.clone());
+    let player = match opts.replay.take() {
+        Some((inputs, start)) => {
+            let mut player = Player::new(inputs, &mut game);
+            player.seek(&mut game, start).map_err(AppError::Window)?;
+            Some(player)
+        }
+        None => None,
+    };
     let recorder = match &opts.record {
         Some(path) => {
             let header = header_for(&opts.level, &opts.materials, game.particles().config());
@@ -116,6 +129,7 @@ pub fn run(opts: PlayOptions) -> Result<(), AppError> {
         accumulator: 0.0,
         frames: 0,
         recorder,
+        player,
         error: None,
     };
     event_loop.run_app(&mut app).map_err(|e| AppError::Window(e.to_string()))?;
@@ -134,7 +148,10 @@ pub fn run(opts: PlayOptions) -> Result<(), AppError> {
 impl App {
     fn open_window(&mut self, event_loop: &ActiveEventLoop) -> Result<Surface, AppError> {
         let attrs = Window::default_attributes()
-            .with_title(format!("magmaflow - {}", self.opts.level.file.name))
+            .with_title(match self.player {
+                Some(_) => format!("magmaflow - replay of {}", self.opts.level.file.name),
+                None => format!("magmaflow - {}", self.opts.level.file.name),
+            })
             .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 720.0));
         let window = Arc::new(event_loop.create_window(attrs).map_err(|e| AppError::Window(e.to_string()))?);
         let instance = Gpu::instance();
@@ -169,6 +186,12 @@ impl App {
         let now = Instant::now();
         let elapsed = self.last.map_or(0.0, |t| (now - t).as_secs_f32());
         self.last = Some(now);
+        if self.player.is_some() {
+            if self.player.as_mut().map_or(0, |p| p.advance(&mut self.game, elapsed)) > 0 {
+                self.play_tick_sounds();
+            }
+            return self.player.as_ref().map_or(1.0, Player::alpha);
+        }
         self.accumulator = (self.accumulator + elapsed).min(TICK_DT * MAX_TICKS_PER_FRAME as f32);
         self.pads.poll();
         while self.accumulator >= TICK_DT {
@@ -183,12 +206,16 @@ impl App {
                 self.recorder = None;
             }
             if self.game.tick() != tick {
-                self.sounds.clear();
-                tick_sounds(&mut self.game, &mut self.sounds);
-                self.audio.play(&self.sounds);
+                self.play_tick_sounds();
             }
         }
         if self.game.paused() { 1.0 } else { self.accumulator / TICK_DT }
+    }
+
+    fn play_tick_sounds(&mut self) {
+        self.sounds.clear();
+        tick_sounds(&mut self.game, &mut self.sounds);
+        self.audio.play(&self.sounds);
     }
 
     fn redraw(&mut self, event_loop: &ActiveEventLoop) {
@@ -203,10 +230,12 @@ impl App {
             _ => return,
         };
         let view = texture.texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let status = self.player.as_ref().map(|p| format!("Replay: {}   {}", p.status(), playback::HELP));
         self.overlay.update(
             self.game.paused(),
             &self.opts.level.file.name,
             [s.config.width, s.config.height],
+            status.as_deref(),
         );
         let mut frame = self.scene.build(&mut self.game, alpha);
         frame.egui = self.overlay.layer();
@@ -248,6 +277,12 @@ impl ApplicationHandler for App {
             }
             WindowEvent::KeyboardInput { event, .. } => {
                 if let PhysicalKey::Code(code) = event.physical_key {
+                    if let Some(player) = self.player.as_mut() {
+                        if event.state == ElementState::Pressed {
+                            playback::key(player, &mut self.game, code);
+                        }
+                        return;
+                    }
                     match event.state {
                         ElementState::Pressed if !event.repeat => self.keyboard.key_down(code),
                         ElementState::Pressed => {}

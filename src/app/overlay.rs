@@ -22,8 +22,9 @@ pub struct Overlay {
 }
 
 impl Overlay {
-    /// Lays out this frame's overlay for a target of `size` pixels.
-    pub fn update(&mut self, paused: bool, level_name: &str, size: [u32; 2]) {
+    /// Lays out this frame's overlay for a target of `size` pixels; `status` is a line shown
+    /// along the top (the replay's position and controls).
+    pub fn update(&mut self, paused: bool, level_name: &str, size: [u32; 2], status: Option<&str>) {
         let input = egui::RawInput {
             screen_rect: Some(egui::Rect::from_min_size(
                 egui::Pos2::ZERO,
@@ -34,6 +35,13 @@ impl Overlay {
         let mut out = self.ctx.run_ui(input, |ui| {
             if paused {
                 pause_panel(ui.ctx(), level_name, size[1] as f32);
+            }
+            if let Some(line) = status {
+                egui::Window::new("status")
+                    .anchor(egui::Align2::LEFT_TOP, egui::vec2(8.0, 8.0))
+                    .title_bar(false)
+                    .resizable(false)
+                    .show(ui.ctx(), |ui| ui.label(line));
             }
         });
         self.textures.append(std::mem::take(&mut out.textures_delta));
@@ -87,12 +95,12 @@ mod tests {
     #[test]
     fn the_pause_panel_draws_only_while_paused() {
         let mut overlay = Overlay::default();
-        overlay.update(false, "Water cave", [640, 360]);
+        overlay.update(false, "Water cave", [640, 360], None);
         assert!(overlay.primitives.is_empty(), "nothing to draw while playing");
         overlay.rendered();
         // egui lays a new window out invisibly on its first frame.
-        overlay.update(true, "Water cave", [640, 360]);
-        overlay.update(true, "Water cave", [640, 360]);
+        overlay.update(true, "Water cave", [640, 360], None);
+        overlay.update(true, "Water cave", [640, 360], None);
         let layer = overlay.layer().expect("paused: the panel is drawn");
         let vertices: usize = layer
             .primitives
@@ -105,7 +113,7 @@ mod tests {
         assert!(vertices > 100, "the pause panel has only {vertices} vertices");
         assert!(!layer.textures_delta.set.is_empty(), "the font atlas is uploaded with the first panel");
         overlay.rendered();
-        overlay.update(false, "Water cave", [640, 360]);
+        overlay.update(false, "Water cave", [640, 360], None);
         assert!(overlay.layer().is_none(), "unpaused and uploaded: no layer");
     }
 }

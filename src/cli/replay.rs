@@ -18,9 +18,16 @@ use super::frames::FrameWriter;
 pub struct ReplayArgs {
     /// A replay file, or a folder of regression cases (`NAME.replay` + `NAME.expect.ron`).
     pub path: PathBuf,
-    /// Play without a window (the only mode built so far).
+    /// Play without a window; without it the replay plays in a window (Space pauses, `.`
+    /// steps, +/- change the speed from x0.25 to x8, arrows seek 5 s, Home/End).
     #[arg(long)]
     pub headless: bool,
+    /// Window: start at this frame.
+    #[arg(long, value_name = "TICK", conflicts_with = "headless")]
+    pub seek: Option<u64>,
+    /// Window: exit after this many rendered frames (smoke tests).
+    #[arg(long, conflicts_with = "headless")]
+    pub frames: Option<u64>,
     /// Check every checkpoint hash and the end; exit 1 on a mismatch, naming where.
     #[arg(long)]
     pub verify: bool,
@@ -67,10 +74,6 @@ pub struct ReplayArgs {
 }
 
 pub fn run(args: ReplayArgs, materials: MaterialTable) -> ExitCode {
-    if !args.headless && !args.rehash && !args.path.is_dir() {
-        eprintln!("magmaflow replay: playing in a window is not built yet; add --headless");
-        return ExitCode::from(2);
-    }
     if args.rehash {
         return rehash(&args.path, &materials);
     }
@@ -78,10 +81,52 @@ pub fn run(args: ReplayArgs, materials: MaterialTable) -> ExitCode {
         return run_corpus(&args, &materials);
     }
     match open(&args.path, &materials, args.level.as_deref(), args.force) {
+        Ok(loaded) if !args.headless => play_window(&args, loaded),
         Ok(loaded) => play(&args, loaded),
         Err(e) => {
             eprintln!("{e}");
             ExitCode::from(2)
+        }
+    }
+}
+
+/// Options that only headless playing uses, refused in a window.
+fn window_refuses(args: &ReplayArgs) -> Option<&'static str> {
+    let headless_only = [
+        (args.verify, "--verify"),
+        (args.synctest.is_some(), "--synctest"),
+        (args.render_out.is_some(), "--render-out"),
+        (args.trace.is_some(), "--trace"),
+        (args.stats_json, "--stats-json"),
+        (args.dump_at.is_some(), "--dump-at"),
+        (args.snapshot_at.is_some(), "--snapshot-at"),
+        (args.from_snapshot.is_some(), "--from-snapshot"),
+        (args.until.is_some(), "--until"),
+    ];
+    headless_only.iter().find(|(set, _)| *set).map(|(_, name)| *name)
+}
+
+fn play_window(args: &ReplayArgs, loaded: Loaded) -> ExitCode {
+    if let Some(opt) = window_refuses(args) {
+        eprintln!("magmaflow replay: {opt} needs --headless");
+        return ExitCode::from(2);
+    }
+    for f in &loaded.forced {
+        eprintln!("{}: warning: {f} (playing anyway)", loaded.file);
+    }
+    let replay = Some((loaded.replay.inputs(), args.seek.unwrap_or(0)));
+    let opts = magmaflow::app::PlayOptions {
+        level: loaded.level,
+        materials: loaded.materials,
+        max_frames: args.frames,
+        record: None,
+        replay,
+    };
+    match magmaflow::app::run(opts) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("magmaflow replay: {e}");
+            ExitCode::FAILURE
         }
     }
 }
