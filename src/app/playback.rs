@@ -10,7 +10,7 @@ use crate::replay::Player;
 const SEEK_SECONDS: u64 = 5;
 
 /// The controls, as the status line lists them.
-pub const HELP: &str = "Space pause · . step · +/- speed · ←/→ 5 s · Home/End";
+pub const HELP: &str = "Space pause · . step · +/- speed · Left/Right 5 s · Home/End";
 
 /// Applies a pressed key to the player; false when the key is not a replay control.
 pub fn key(player: &mut Player, game: &mut Game, key: KeyCode) -> bool {
