@@ -6,6 +6,7 @@
 //! temperature spread among conducting materials, no reaction pass without a reactive pair).
 
 use super::compact;
+use super::config::Parallelism;
 use super::contact::ContactParams;
 use super::grid::{self, GridInput};
 use super::heat::HeatParams;
@@ -32,6 +33,17 @@ impl ParticleWorld {
 
     /// Runs one tick of length `tick_dt` (variable steps use the Verlet dt correction).
     pub fn step_dt(&mut self, tick_dt: f32) {
+        // On rayon, the whole tick runs on a worker of the pool: called from outside it, the
+        // calling thread would sleep through every parallel stage while the workers spin
+        // between them, three threads on two cores.
+        if matches!(self.config.parallelism, Parallelism::Rayon { .. }) && rayon::current_thread_index().is_none() {
+            rayon::scope(|_| self.run_tick(tick_dt));
+        } else {
+            self.run_tick(tick_dt);
+        }
+    }
+
+    fn run_tick(&mut self, tick_dt: f32) {
         self.times.clear();
         self.begin_tick();
         let substeps = self.config.substeps.max(1);
