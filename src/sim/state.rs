@@ -78,6 +78,16 @@ impl SimState {
             )));
         }
         p.check().map_err(StateError)?;
+        let finite = |v: &Vec2| v.is_finite();
+        if !p.pos.iter().all(finite) || !p.vel.iter().all(finite) || !p.uv.iter().all(finite) {
+            return Err(StateError("a particle position, displacement or uv is not finite".into()));
+        }
+        let scalars = [&p.bias, &p.enthalpy, &p.temperature, &p.impact];
+        if !scalars.iter().all(|xs| xs.iter().all(|x| x.is_finite())) || p.life.iter().any(|x| x.is_nan()) {
+            return Err(StateError(
+                "a particle's bias, enthalpy, temperature, impact or life is not finite".into(),
+            ));
+        }
         if let Some(m) = p.material.iter().find(|m| m.index() >= table.len()) {
             return Err(StateError(format!("material id {} is not in the table of {}", m.0, table.len())));
         }

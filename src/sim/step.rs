@@ -36,7 +36,9 @@ impl ParticleWorld {
         // On rayon, the whole tick runs on a worker of the pool: called from outside it, the
         // calling thread would sleep through every parallel stage while the workers spin
         // between them, three threads on two cores.
-        if matches!(self.config.parallelism, Parallelism::Rayon { .. }) && rayon::current_thread_index().is_none() {
+        if matches!(self.config.parallelism, Parallelism::Rayon { .. })
+            && rayon::current_thread_index().is_none()
+        {
             rayon::scope(|_| self.run_tick(tick_dt));
         } else {
             self.run_tick(tick_dt);

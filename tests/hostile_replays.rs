@@ -1,0 +1,145 @@
+//! The replay readers on hostile input (property tests, bounded case counts): arbitrary bytes
+//! and mutations of the shipped corpus (byte flips, truncations, duplicated and deleted lines,
+//! numbers replaced by extremes) give a replay or a clean error, never a panic; so do input
+//! scripts, expectation files and snapshots, and a snapshot that reads back and restores can
+//! be stepped.
+
+mod common;
+
+use proptest::prelude::*;
+
+use magmaflow::game::Game;
+use magmaflow::input::InputFrame;
+use magmaflow::replay::corpus::read_expectations;
+use magmaflow::replay::{Replay, Snapshot, parse_script};
+
+fn shipped_replay() -> String {
+    std::fs::read_to_string(common::repo_path("tests/replays/01_fly_the_cave.replay"))
+        .expect("the corpus is there")
+}
+
+/// One mutation of a text: a byte flipped, the text cut, a line duplicated or deleted, or a
+/// number replaced by an extreme.
+fn mutate(text: &str, kind: u8, at: usize, extreme: usize) -> String {
+    let mut bytes = text.as_bytes().to_vec();
+    let lines: Vec<&str> = text.lines().collect();
+    let line = at % lines.len().max(1);
+    let extremes = [
+        "0",
+        "-1",
+        "-129",
+        "128",
+        "65536",
+        "18446744073709551616",
+        "99999999999999999999",
+        "NaN",
+        "1e40",
+        "",
+    ];
+    match kind % 5 {
+        0 if !bytes.is_empty() => {
+            let i = at % bytes.len();
+            bytes[i] ^= 1 << (extreme % 8);
+            String::from_utf8_lossy(&bytes).into_owned()
+        }
+        1 => String::from_utf8_lossy(&bytes[..at % (bytes.len() + 1)]).into_owned(),
+        2 => lines
+            .iter()
+            .enumerate()
+            .flat_map(|(i, l)| if i == line { vec![*l, *l] } else { vec![*l] })
+            .collect::<Vec<_>>()
+            .join("\n"),
+        3 => lines
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != line)
+            .map(|(_, l)| *l)
+            .collect::<Vec<_>>()
+            .join("\n"),
+        _ => {
+            let mut words: Vec<String> =
+                lines.get(line).map_or(vec![], |l| l.split(' ').map(str::to_string).collect());
+            if let Some(w) = words.iter_mut().rev().find(|w| w.parse::<i64>().is_ok()) {
+                *w = extremes[extreme % extremes.len()].to_string();
+            }
+            let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+            if line < out.len() {
+                out[line] = words.join(" ");
+            }
+            out.join("\n")
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    #[test]
+    fn arbitrary_bytes_are_a_replay_or_a_clean_error(bytes in proptest::collection::vec(any::<u8>(), 0..600)) {
+        let text = String::from_utf8_lossy(&bytes);
+        let _ = Replay::parse(&text, "fuzz.replay");
+        let _ = parse_script(&text, "fuzz.ron");
+    }
+
+    #[test]
+    fn a_mutated_replay_is_a_replay_or_an_error_naming_the_file(kind in 0u8..5, at in 0usize..4000, extreme in 0usize..100) {
+        let text = mutate(&shipped_replay(), kind, at, extreme);
+        match Replay::parse(&text, "m.replay") {
+            Ok(r) => prop_assert!(r.frames() <= magmaflow::replay::format::MAX_FRAMES),
+            Err(e) => prop_assert!(e.to_string().starts_with("m.replay"), "{e}"),
+        }
+    }
+
+    #[test]
+    fn mutated_scripts_and_expectations_are_read_or_refused(kind in 0u8..5, at in 0usize..2000, extreme in 0usize..100) {
+        let script = std::fs::read_to_string(common::repo_path("tests/replays/01_fly_the_cave.inputs.ron")).unwrap();
+        if let Ok(frames) = parse_script(&mutate(&script, kind, at, extreme), "m.ron") {
+            prop_assert!(frames.len() as u64 <= magmaflow::replay::format::MAX_FRAMES);
+        }
+        let expect = std::fs::read_to_string(common::repo_path("tests/replays/01_fly_the_cave.expect.ron")).unwrap();
+        let path = std::env::temp_dir().join(format!("magmaflow-hostile-{}.expect.ron", std::process::id()));
+        std::fs::write(&path, mutate(&expect, kind, at, extreme)).unwrap();
+        let _ = read_expectations(&path);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    #[test]
+    fn a_mutated_snapshot_is_refused_or_restores_and_steps(flips in proptest::collection::vec((any::<usize>(), 0u8..8), 1..4), cut in any::<bool>()) {
+        let (mut game, bytes) = snapshot_bytes();
+        let mut bytes = bytes.clone();
+        for (at, bit) in &flips {
+            let i = at % bytes.len();
+            if cut { bytes.truncate(i.max(1)); } else { bytes[i] ^= 1 << bit; }
+        }
+        if let Ok(snap) = Snapshot::from_bytes(&bytes, "m.snap")
+            && game.restore(&snap.state).is_ok()
+        {
+            for _ in 0..3 {
+                game.step(InputFrame::NEUTRAL);
+            }
+        }
+    }
+}
+
+/// A small game a few ticks in, and its snapshot's bytes (made once).
+fn snapshot_bytes() -> (Game, &'static Vec<u8>) {
+    static BYTES: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
+    let text = r#"(version: 1, name: "small", size: (96, 64), base: Solid,
+        walls: [Carve(points: [(4, 4), (92, 4), (92, 60), (4, 60)])], ship_start: (20, 20),
+        pools: [(material: "water", shape: Rect(min: (40, 40), max: (90, 58)), spacing: 4.0),
+                (material: "magma", shape: Rect(min: (6, 48), max: (30, 58)), spacing: 4.0)],
+        emitters: [(material: "water", pos: (70, 10), velocity: (0, 30), rate: 30.0)])"#;
+    let level = magmaflow::level::Level::parse(text, "small.ron", &common::material_names()).unwrap();
+    let game = Game::new(&level, common::materials());
+    let bytes = BYTES.get_or_init(|| {
+        let mut g = Game::new(&level, common::materials());
+        for _ in 0..20 {
+            g.step(InputFrame::NEUTRAL);
+        }
+        Snapshot { level_hash: 0, materials_hash: 0, frame: 20, state: g.state() }.to_bytes()
+    });
+    (game, bytes)
+}
