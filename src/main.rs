@@ -125,8 +125,9 @@ fn main() -> ExitCode {
         }
         Command::CheckLevel { file } => match load_level(&file) {
             Some((level, _)) => {
+                let goal = if level.file.is_sandbox() { "; format 1: a sandbox with no goal" } else { "" };
                 println!(
-                    "{}: ok ({}, {}x{})",
+                    "{}: ok ({}, {}x{}{goal})",
                     file.display(),
                     level.file.name,
                     level.file.size.0,

@@ -359,3 +359,50 @@ fn options_that_do_nothing_in_a_mode_are_refused() {
     assert_eq!(out.status.code(), Some(2), "--verify in a window: {}", stderr(&out));
     assert!(stderr(&out).contains("--verify needs --headless"), "{}", stderr(&out));
 }
+
+#[test]
+fn check_level_names_format_2s_impossible_goals_and_calls_format_1_a_sandbox() {
+    let out = magmaflow(&["check-level", &write_level("sandbox.ron", GOOD)]);
+    assert!(stdout(&out).contains("format 1: a sandbox with no goal"), "{}", stdout(&out));
+    let v2 = GOOD.replace("version: 1", "version: 2");
+    let cases = [
+        (
+            "no-exit.ron",
+            v2.replace(
+                "ship_start: (32, 20),",
+                "ship_start: (32, 20),\n    entities: [Survivor(pos: (20, 50))],",
+            ),
+            ":10:15: entities: a format-2 level needs an Exit",
+        ),
+        (
+            "in-rock.ron",
+            v2.replace(
+                "ship_start: (32, 20),",
+                "ship_start: (32, 20),\n    entities: [Exit(pos: (10, 20)), Survivor(pos: (20, 62))],",
+            ),
+            ":10:51: entities[1].pos: (20, 62) is inside a wall",
+        ),
+        (
+            "outside.ron",
+            v2.replace(
+                "ship_start: (32, 20),",
+                "ship_start: (32, 20),\n    entities: [Exit(pos: (10, 99))],",
+            ),
+            ":10:26: entities[0].pos: (10, 99) is outside the map",
+        ),
+        (
+            "v1-entities.ron",
+            GOOD.replace(
+                "ship_start: (32, 20),",
+                "ship_start: (32, 20),\n    entities: [Exit(pos: (10, 20))],",
+            ),
+            ":10:15: entities: entities need format 2",
+        ),
+    ];
+    for (name, text, want) in cases {
+        let path = write_level(name, &text);
+        let out = magmaflow(&["check-level", &path]);
+        assert_eq!(out.status.code(), Some(2), "{name}: {}", stdout(&out));
+        assert!(stderr(&out).contains(&format!("{path}{want}")), "{name}: {}", stderr(&out));
+    }
+}

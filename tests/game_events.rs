@@ -28,17 +28,19 @@ fn a_ship_held_in_magma_heats_up_through_its_interactors() {
         (120.0, 60.0),
     );
     let down = InputFrame { move_y: 127, ..Default::default() };
-    let mut warned = false;
+    let (mut warned, mut exploded, mut heat) = (false, false, 0.0f32);
     let mut sounds = Vec::new();
     for _ in 0..240 {
         game.step(down);
         sounds.clear();
         tick_sounds(&mut game, &mut sounds);
         warned |= sounds.contains(&SoundEvent::OverheatWarning);
+        exploded |= sounds.contains(&SoundEvent::ShipDestroyed);
+        heat = heat.max(game.ship_heat());
     }
-    let heat = game.ship_heat();
     assert!(heat > 0.8, "four seconds in magma only heated the ship to {heat}");
     assert!(warned, "the overheat warning never sounded");
+    assert!(exploded, "held at full heat, the ship should explode (with its sound)");
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! particles as slices, the ship as a sprite, the HUD. Buffers are kept between frames so a
 //! frame allocates nothing once the particle count has peaked.
 
-use crate::game::{Game, SHIP_RADIUS};
+use crate::game::{Game, LevelResult, Outcome, SHIP_RADIUS, SURVIVOR_RADIUS};
 use crate::render::{
     Camera, FoamEvent, FrameScene, Hud, MaterialLook, ParticleSlices, Phase, Sprite, SpriteKind, WallImage,
 };
@@ -23,6 +23,24 @@ pub struct SceneBuilder {
     palette: Vec<MaterialLook>,
     particles: ParticleBuffers,
     foam: Vec<FoamEvent>,
+    /// The HUD's bottom line (the level's outcome, or how many survivors wait).
+    message: String,
+}
+
+/// The exit's drawn half-size, px.
+const EXIT_SPRITE_RADIUS: f32 = 14.0;
+
+/// The HUD line for a result: what is left to do, or how the level ended.
+fn result_message(result: Option<&LevelResult>) -> String {
+    let Some(r) = result else { return String::new() };
+    match r.outcome {
+        Outcome::Completed => {
+            format!("LEVEL COMPLETE  RESCUED {}  LOST {}  SCORE {}", r.rescued, r.lost, r.score)
+        }
+        Outcome::Failed => format!("LEVEL FAILED  {} SURVIVORS LOST", r.lost),
+        Outcome::Playing if r.rescued + r.lost >= r.survivors => "THE EXIT IS OPEN".to_string(),
+        Outcome::Playing => String::new(),
+    }
 }
 
 /// The visible particles (interactors are not drawn), in the renderer's layout.
@@ -119,6 +137,19 @@ impl SceneBuilder {
                 radius: SHIP_RADIUS,
             });
         }
+        let view = game.view();
+        self.sprites.extend(view.survivors.iter().map(|p| Sprite {
+            pos: p.to_array(),
+            angle: 0.0,
+            kind: SpriteKind::Survivor,
+            radius: SURVIVOR_RADIUS * 1.6,
+        }));
+        self.sprites.extend(view.exits.iter().map(|(p, open)| Sprite {
+            pos: p.to_array(),
+            angle: 0.0,
+            kind: if *open { SpriteKind::ExitOpen } else { SpriteKind::ExitClosed },
+            radius: EXIT_SPRITE_RADIUS,
+        }));
         let paused = game.paused();
         let time = game.tick() as f32 / crate::game::TICK_HZ as f32;
         let mut scene = FrameScene::new(WallImage { width: w, height: h, bytes: &self.walls, walls_changed });
@@ -126,7 +157,17 @@ impl SceneBuilder {
         scene.particles = self.particles.slices();
         scene.foam = &self.foam;
         scene.sprites = &self.sprites;
-        scene.hud = Hud { visible: true, heat, paused, ..Hud::default() };
+        self.message = result_message(view.result.as_ref());
+        let (score, rescued, total) = view.result.map_or((0, 0, 0), |r| (r.score, r.rescued, r.survivors));
+        scene.hud = Hud {
+            visible: true,
+            heat,
+            paused,
+            score,
+            rescued,
+            survivors_total: total,
+            message: &self.message,
+        };
         scene.camera = Camera::whole_map(w, h);
         scene.alpha = alpha;
         scene.time = time;

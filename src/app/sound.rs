@@ -1,6 +1,6 @@
 //! Turns each tick's simulation and game events into sound events: reactions named "sizzle"
-//! in the material table (magma meeting water), the strongest splashes, explosions and the
-//! ship's overheat warning. The game knows nothing of audio; this reads what it reports.
+//! in the material table (magma meeting water), the strongest splashes, explosions, the
+//! ship's overheat warning, rescues and a ship destroyed. The game knows nothing of audio; this reads what it reports.
 
 use super::scene::FOAM_FULL;
 use crate::audio::SoundEvent;
@@ -37,4 +37,7 @@ pub fn tick_sounds(game: &mut Game, out: &mut Vec<SoundEvent>) {
     if game.ship_heat() > OVERHEAT_AT {
         out.push(SoundEvent::OverheatWarning);
     }
+    let report = game.view().report;
+    out.extend(std::iter::repeat_n(SoundEvent::Rescue, report.rescued as usize));
+    out.extend(std::iter::repeat_n(SoundEvent::ShipDestroyed, report.ships_destroyed as usize));
 }

@@ -6,10 +6,11 @@
 use bevy_ecs::prelude::*;
 use glam::Vec2;
 
+use super::EntityKind;
 use super::particles::Particles;
-use super::resources::StableId;
+use super::resources::{IdAllocator, StableId};
 use super::schedule::TickSet;
-use super::ship::{Body, Ship};
+use super::ship::Body;
 use super::state::{StateComponent, StateRegistry};
 use crate::sim::{Handle, MaterialId, ParticleWorld};
 use bevy_ecs::message::MessageRegistry;
@@ -42,6 +43,33 @@ impl Interactors {
     }
 }
 
+/// The size of an interactor ring: the circle's radius, the interactors on it (plus one at the
+/// centre) and each one's radius.
+#[derive(Clone, Copy, Debug)]
+pub struct Ring {
+    pub radius: f32,
+    pub count: usize,
+    pub each: f32,
+}
+
+/// Spawns an entity of `kind` standing at `pos`, with a ring of interactors and `extra`, under
+/// the next stable id (survivors, exits).
+pub fn spawn_standing(
+    world: &mut World,
+    pos: Vec2,
+    ring: Ring,
+    kind: EntityKind,
+    extra: impl Bundle,
+) -> StableId {
+    let interactors = {
+        let sim = &mut world.resource_mut::<Particles>().0;
+        Interactors::ring(sim, pos, ring.radius, ring.count, ring.each)
+    };
+    let id = world.resource_mut::<IdAllocator>().allocate();
+    world.spawn((id, kind, Body { pos, prev_pos: pos, vel: Vec2::ZERO }, interactors, extra));
+    id
+}
+
 impl StateComponent for Interactors {
     const NAME: &'static str = "Interactors";
     fn floats(&self) -> Vec<f32> {
@@ -53,28 +81,53 @@ impl StateComponent for Interactors {
 /// contacts become messages after it.
 pub fn install(world: &mut World, schedule: &mut Schedule) {
     world.resource_mut::<StateRegistry>().register::<Interactors>();
-    MessageRegistry::register_message::<ShipTouched>(world);
-    MessageRegistry::register_message::<ShipHeated>(world);
+    MessageRegistry::register_message::<Touched>(world);
+    MessageRegistry::register_message::<Heated>(world);
+    MessageRegistry::register_message::<EntityHit>(world);
     schedule.add_systems((
         follow_entities.in_set(TickSet::Prepare).after(super::ship::ship_motion),
-        ship_contacts.in_set(TickSet::Writeback),
+        contacts.in_set(TickSet::Writeback),
     ));
 }
 
-/// A ship touched particles of `material` this tick.
+/// An entity's interactors touched particles of `material` this tick.
 #[derive(Message, Clone, Copy, Debug, PartialEq)]
-pub struct ShipTouched {
-    pub ship: StableId,
+pub struct Touched {
+    pub owner: StableId,
+    pub kind: EntityKind,
     pub material: MaterialId,
     /// Most particles of that material touching any one interactor at once.
     pub count: u32,
 }
 
-/// Heat a ship's interactors received this tick, all materials together (negative: cooled).
+/// Heat an entity's interactors received this tick, all materials together (negative: cooled).
 #[derive(Message, Clone, Copy, Debug, PartialEq)]
-pub struct ShipHeated {
-    pub ship: StableId,
+pub struct Heated {
+    pub owner: StableId,
+    pub kind: EntityKind,
     pub heat: f32,
+}
+
+/// Two entities' interactors touched this tick (one message per pair, `a` the lower id).
+#[derive(Message, Clone, Copy, Debug, PartialEq)]
+pub struct EntityHit {
+    pub a: StableId,
+    pub a_kind: EntityKind,
+    pub b: StableId,
+    pub b_kind: EntityKind,
+}
+
+impl EntityHit {
+    /// The pair as (the one of `kind`, the other), if one of them is of `kind`.
+    pub fn with(&self, kind: EntityKind) -> Option<(StableId, StableId, EntityKind)> {
+        if self.a_kind == kind {
+            Some((self.a, self.b, self.b_kind))
+        } else if self.b_kind == kind {
+            Some((self.b, self.a, self.a_kind))
+        } else {
+            None
+        }
+    }
 }
 
 /// Prepare set: interactors move with their entity before the step.
@@ -88,19 +141,27 @@ pub fn follow_entities(mut particles: ResMut<Particles>, owners: Query<(&StableI
     }
 }
 
-/// Writeback set: contacts on each ship's interactors become `ShipTouched` messages, one per
-/// material plus one `ShipHeated`, ships in stable-id order.
-pub fn ship_contacts(
+/// Writeback set: each entity's interactor contacts become messages, entities in stable-id
+/// order: one `Touched` per material, one `Heated`, and one `EntityHit` per pair of entities
+/// whose interactors touched.
+pub fn contacts(
     particles: Res<Particles>,
-    ships: Query<(&StableId, &Interactors), With<Ship>>,
-    mut touched: MessageWriter<ShipTouched>,
-    mut heated: MessageWriter<ShipHeated>,
+    owners: Query<(&StableId, &EntityKind, &Interactors)>,
+    mut touched: MessageWriter<Touched>,
+    mut heated: MessageWriter<Heated>,
+    mut hits: MessageWriter<EntityHit>,
 ) {
-    let mut list: Vec<_> = ships.iter().collect();
-    list.sort_by_key(|(id, _)| **id);
-    for (id, inter) in list {
+    let mut list: Vec<_> = owners.iter().collect();
+    list.sort_by_key(|(id, _, _)| **id);
+    let owner_of: std::collections::BTreeMap<u32, (StableId, EntityKind)> = list
+        .iter()
+        .flat_map(|(id, kind, inter)| inter.handles.iter().map(|h| (h.index(), (**id, **kind))))
+        .collect();
+    for (id, kind, inter) in &list {
+        let (id, kind) = (**id, **kind);
         let mut heat = 0.0;
         let mut counts: Vec<(MaterialId, u32)> = Vec::new();
+        let mut met: Vec<(StableId, EntityKind)> = Vec::new();
         for h in &inter.handles {
             let c = particles.0.contacts(*h);
             heat += c.heat;
@@ -110,13 +171,19 @@ pub fn ship_contacts(
                     None => counts.push((t.material, t.count)),
                 }
             }
+            met.extend(c.interactors.iter().filter_map(|i| owner_of.get(i)).filter(|(other, _)| *other > id));
         }
         counts.sort_by_key(|(m, _)| m.0);
         for (material, count) in counts {
-            touched.write(ShipTouched { ship: *id, material, count });
+            touched.write(Touched { owner: id, kind, material, count });
         }
         if heat != 0.0 {
-            heated.write(ShipHeated { ship: *id, heat });
+            heated.write(Heated { owner: id, kind, heat });
+        }
+        met.sort_by_key(|(other, _)| *other);
+        met.dedup();
+        for (b, b_kind) in met {
+            hits.write(EntityHit { a: id, a_kind: kind, b, b_kind });
         }
     }
 }

@@ -2,6 +2,7 @@
 //! `Game` owns the `World`; the window loop, headless runs, replays and tests all drive it
 //! through `step(InputFrame)`. It never imports rendering, audio or the app.
 
+mod goal;
 mod hash;
 mod interactors;
 mod particles;
@@ -11,19 +12,24 @@ mod schedule;
 mod ship;
 mod state;
 mod stats;
+mod survivors;
+mod view;
 
 use bevy_ecs::prelude::*;
 use glam::Vec2;
 
+pub use goal::{Exit, Finished, Goal, LevelResult, MAX_LOST, Outcome};
 pub use hash::{StateHasher, canonical_bits};
-pub use interactors::{Interactors, ShipHeated, ShipTouched};
+pub use interactors::{EntityHit, Heated, Interactors, Touched};
 pub use particles::{Emitter, Particles};
 pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInput};
 pub use rules::ShipHeat;
 pub use schedule::{Tick, TickSet, new_tick_schedule};
-pub use ship::{Body, SHIP_RADIUS, Ship};
+pub use ship::{Body, SHIP_RADIUS, Ship, ShipDestroyed, SpawnPoint};
 pub use state::{ColumnSnapshot, GameState, StateComponent, StateDiff, StateRegistry};
 pub use stats::{EntityStats, MaterialStats, ParticleStats, Stats};
+pub use survivors::{Lost, Rescued, SURVIVOR_RADIUS, Survivor, SurvivorState};
+pub use view::{GameView, TickReport};
 
 use crate::input::{InputFrame, button};
 use crate::level::Level;
@@ -45,13 +51,14 @@ pub enum EntityKind {
     Ship,
     /// A level emitter.
     Vent,
+    Survivor,
+    Exit,
+    /// The level itself (its goal and result).
+    Level,
 }
 
 impl StateComponent for EntityKind {
     const NAME: &'static str = "EntityKind";
-    fn floats(&self) -> Vec<f32> {
-        Vec::new()
-    }
 }
 
 /// What rendering needs of the ship, interpolated by the caller.
@@ -81,6 +88,9 @@ impl Game {
         ship::install(&mut world, &mut schedule, level);
         interactors::install(&mut world, &mut schedule);
         rules::install(&mut world, &mut schedule);
+        survivors::install(&mut world, &mut schedule, level);
+        goal::install(&mut world, &mut schedule, level);
+        view::install(&mut world, &mut schedule);
 
         Game { world, schedule, paused: false }
     }
@@ -102,6 +112,18 @@ impl Game {
 
     pub fn paused(&self) -> bool {
         self.paused
+    }
+
+    fn world_mut(&mut self) -> &mut World {
+        &mut self.world
+    }
+
+    /// The messages of type `T` written in the last tick (tests and debugging: what the
+    /// interactors reported).
+    pub fn messages<T: Message + Clone>(&self) -> Vec<T> {
+        self.world
+            .get_resource::<bevy_ecs::message::Messages<T>>()
+            .map_or(Vec::new(), |m| m.iter_current_update_messages().cloned().collect())
     }
 
     pub fn tick(&self) -> u64 {
@@ -200,6 +222,7 @@ impl Game {
             ship_heat: self.ship_heat(),
             refused_spawns: self.particles().refused_spawns(),
             paused: self.paused,
+            result: self.view().result,
             entities: self.entities(),
         }
     }

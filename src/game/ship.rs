@@ -7,7 +7,7 @@ use glam::Vec2;
 use super::EntityKind;
 use super::interactors::Interactors;
 use super::particles::Particles;
-use super::resources::{IdAllocator, TICK_DT, TickInput};
+use super::resources::{IdAllocator, StableId, TICK_DT, TickInput};
 use super::rules::ShipHeat;
 use super::schedule::TickSet;
 use super::state::{StateComponent, StateRegistry};
@@ -33,6 +33,26 @@ pub struct Ship {
     pub angle: f32,
     /// Desired acceleration for this tick, from input.
     pub intent: Vec2,
+    /// Ships lost so far (each one overheated and exploded).
+    pub destroyed: u32,
+}
+
+/// Where a new ship starts after one is destroyed.
+#[derive(Component, Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SpawnPoint(pub Vec2);
+
+impl StateComponent for SpawnPoint {
+    const NAME: &'static str = "SpawnPoint";
+    fn floats(&self) -> Vec<f32> {
+        vec![self.0.x, self.0.y]
+    }
+}
+
+/// A ship exploded (overheated) at `at`.
+#[derive(Message, Clone, Copy, Debug, PartialEq)]
+pub struct ShipDestroyed {
+    pub ship: StableId,
+    pub at: Vec2,
 }
 
 /// Position with its previous value, so rendering can interpolate between ticks.
@@ -62,6 +82,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
     let mut registry = world.resource_mut::<StateRegistry>();
     registry.register::<Ship>();
     registry.register::<Body>();
+    registry.register::<SpawnPoint>();
     let (sx, sy) = level.file.ship_start;
     let start = Vec2::new(sx, sy);
     let hull = {
@@ -76,6 +97,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
         ShipHeat::default(),
         hull,
         Body { pos: start, prev_pos: start, vel: Vec2::ZERO },
+        SpawnPoint(start),
     ));
     schedule.add_systems((ship_intent.in_set(TickSet::Input), ship_motion.in_set(TickSet::Prepare)));
 }

@@ -17,8 +17,10 @@ use crate::sim::{ParticleWorld, SimState};
 pub trait StateComponent: Component + Clone + Serialize + DeserializeOwned {
     /// The column's name in snapshots, diffs and stats.
     const NAME: &'static str;
-    /// Its floats, for the non-finite check.
-    fn floats(&self) -> Vec<f32>;
+    /// Its floats, for the non-finite check (none by default).
+    fn floats(&self) -> Vec<f32> {
+        Vec::new()
+    }
     /// Whether a component read back from a file fits this particle world (material ids in
     /// the table, and so on).
     fn check(&self, _sim: &ParticleWorld) -> Result<(), String> {

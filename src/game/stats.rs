@@ -18,6 +18,8 @@ pub struct Stats {
     pub ship_heat: f32,
     pub refused_spawns: u64,
     pub paused: bool,
+    /// The level's result so far; `None` on a sandbox level (format 1).
+    pub result: Option<super::LevelResult>,
     pub entities: Vec<EntityStats>,
 }
 

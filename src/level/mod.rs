@@ -12,7 +12,7 @@ use std::path::Path;
 pub use error::{LevelError, LevelErrors};
 pub use locate::{Locations, TextPos, locate};
 pub use raster::{fill_polygon, lattice_points, rasterise_walls};
-pub use schema::{Base, Emitter, LEVEL_VERSION, LevelFile, Pool, Shape, WallShape};
+pub use schema::{Base, Emitter, EntitySpec, LEVEL_VERSION, LevelFile, Pool, Shape, WallShape};
 
 use crate::field::WallMap;
 use error::Problems;
@@ -54,6 +54,7 @@ impl Level {
             }
         };
         validate::check_ship_start(&file, &walls, &mut problems);
+        validate::check_entities_in_open_space(&file, &walls, &mut problems);
         problems.into_result()?;
         let content_hash = xxhash_rust::xxh3::xxh3_64(text.as_bytes());
         Ok(Level { file, walls, content_hash, source: source.to_string() })

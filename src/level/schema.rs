@@ -3,7 +3,7 @@
 //!
 //! ```ron
 //! (
-//!     version: 1,
+//!     version: 2,
 //!     name: "Water cave",
 //!     size: (1280, 720),
 //!     base: Solid,                       // start from rock and carve the cave out of it
@@ -14,13 +14,14 @@
 //!     ship_start: (200, 150),
 //!     pools: [(material: "water", shape: Rect(min: (800, 500), max: (1200, 670)), spacing: 4.0)],
 //!     emitters: [(material: "magma", pos: (100, 60), velocity: (30, 0), rate: 20.0)],
+//!     entities: [Survivor(pos: (900, 480)), Exit(pos: (100, 120))],   // format 2
 //! )
 //! ```
 
 use serde::Deserialize;
 
-/// The level format version this build reads.
-pub const LEVEL_VERSION: u32 = 1;
+/// The newest level format version this build reads (1 is read too: a sandbox with no goal).
+pub const LEVEL_VERSION: u32 = 2;
 
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -39,6 +40,34 @@ pub struct LevelFile {
     pub pools: Vec<Pool>,
     #[serde(default)]
     pub emitters: Vec<Emitter>,
+    /// Format 2: the survivors, the exit and the other things the game is played with.
+    #[serde(default)]
+    pub entities: Vec<EntitySpec>,
+}
+
+impl LevelFile {
+    /// A format-1 level: a fluid sandbox with a ship and no goal.
+    pub fn is_sandbox(&self) -> bool {
+        self.version < 2
+    }
+}
+
+/// Something placed in a format-2 level.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum EntitySpec {
+    /// A survivor standing in the cave, to be carried out with the claw.
+    Survivor { pos: (f32, f32) },
+    /// Where the ship leaves once every survivor is rescued or lost.
+    Exit { pos: (f32, f32) },
+}
+
+impl EntitySpec {
+    pub fn pos(&self) -> (f32, f32) {
+        match self {
+            EntitySpec::Survivor { pos } | EntitySpec::Exit { pos } => *pos,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]

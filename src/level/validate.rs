@@ -3,7 +3,7 @@
 //! first, so a designer fixes a file in one pass.
 
 use super::error::Problems;
-use super::schema::{LEVEL_VERSION, LevelFile, Shape};
+use super::schema::{EntitySpec, LEVEL_VERSION, LevelFile, Shape};
 
 /// Smallest and largest map side accepted (the wall field refuses anything larger).
 pub const MIN_SIDE: u32 = 16;
@@ -15,10 +15,10 @@ pub const MAX_EMITTER_RATE: f32 = 10_000.0;
 
 /// Checks `level`; `materials` are the names the material table knows.
 pub fn validate(level: &LevelFile, materials: &[String], problems: &mut Problems) {
-    if level.version != LEVEL_VERSION {
+    if !(1..=LEVEL_VERSION).contains(&level.version) {
         problems.push(
             "version",
-            format!("unsupported version {} (this build reads {LEVEL_VERSION})", level.version),
+            format!("unsupported version {} (this build reads 1 to {LEVEL_VERSION})", level.version),
         );
     }
     let (w, h) = level.size;
@@ -57,6 +57,23 @@ pub fn validate(level: &LevelFile, materials: &[String], problems: &mut Problems
         if emitter.stop_tick.is_some_and(|stop| stop < emitter.start_tick) {
             problems.push(&format!("{path}.stop_tick"), "stop_tick is before start_tick".to_string());
         }
+    }
+    check_entities(level, map, problems);
+}
+
+/// Format 2's entities: inside the map, and a goal that can be reached (an exit).
+fn check_entities(level: &LevelFile, map: (f32, f32), problems: &mut Problems) {
+    if level.is_sandbox() {
+        if !level.entities.is_empty() {
+            problems.push("entities", "entities need format 2 (`version: 2`)".to_string());
+        }
+        return;
+    }
+    for (i, e) in level.entities.iter().enumerate() {
+        check_point(&format!("entities[{i}].pos"), e.pos(), map, problems);
+    }
+    if !level.entities.iter().any(|e| matches!(e, EntitySpec::Exit { .. })) {
+        problems.push("entities", "a format-2 level needs an Exit, or it cannot be finished".to_string());
     }
 }
 
@@ -117,5 +134,19 @@ pub fn check_ship_start(level: &LevelFile, walls: &crate::field::WallMap, proble
     let (x, y) = level.ship_start;
     if walls.is_wall(x as u32, y as u32) {
         problems.push("ship_start", format!("({x}, {y}) is inside a wall"));
+    }
+}
+
+/// Survivors and exits stand in open space.
+pub fn check_entities_in_open_space(
+    level: &LevelFile,
+    walls: &crate::field::WallMap,
+    problems: &mut Problems,
+) {
+    for (i, e) in level.entities.iter().enumerate() {
+        let (x, y) = e.pos();
+        if walls.is_wall(x as u32, y as u32) {
+            problems.push(&format!("entities[{i}].pos"), format!("({x}, {y}) is inside a wall"));
+        }
     }
 }

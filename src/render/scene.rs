@@ -106,6 +106,8 @@ pub enum SpriteKind {
     Missile = 1,
     Survivor = 2,
     Enemy = 3,
+    ExitOpen = 4,
+    ExitClosed = 5,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

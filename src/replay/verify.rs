@@ -47,7 +47,8 @@ impl std::fmt::Display for Located {
 pub struct Verdict {
     pub frames: u64,
     pub checkpoints_checked: usize,
-    /// The first checkpoint (or the end) that differs.
+    /// The first checkpoint (or the end) that differs; the replay was played to its end all
+    /// the same.
     pub mismatch: Option<Mismatch>,
     /// The state the sync test's re-run disagreed with.
     pub sync: Option<Located>,
@@ -91,12 +92,16 @@ pub fn verify(
         }
         verdict.frames = frame + 1;
         (opts.after_frame)(frame + 1, game);
-        if let Some((at, recorded)) = expected.next_if(|(f, _)| *f == frame + 1) {
+        // After the first mismatch the replay plays on (so outcome checks still see its end),
+        // but checks no more hashes.
+        if let Some((at, recorded)) = expected.next_if(|(f, _)| *f == frame + 1)
+            && verdict.mismatch.is_none()
+        {
             let got = game.state_hash();
             if got != recorded {
                 verdict.mismatch = Some(Mismatch { frame: at, recorded, got, last_good: last_good.0 });
-                verdict.last_good_state = Some(last_good);
-                return verdict;
+                verdict.last_good_state = Some(last_good.clone());
+                continue;
             }
             verdict.checkpoints_checked += 1;
             last_good = (at, game.state());

@@ -26,6 +26,8 @@ pub struct InteractorContacts {
     pub touched: Vec<MaterialCount>,
     /// Heat received (positive when touching hotter particles).
     pub heat: f32,
+    /// Other interactors it touched (their handle indices, ascending): how entities meet.
+    pub interactors: Vec<u32>,
 }
 
 impl InteractorContacts {
@@ -34,10 +36,33 @@ impl InteractorContacts {
     }
 }
 
+/// Other interactors one interactor can report touching in a tick.
+const MAX_TOUCHING: usize = 16;
+
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 struct Acc {
     counts: [u32; MAX_MATERIALS],
     heat: f32,
+    /// Handle indices of the interactors touched, the first `n_touching` ascending.
+    touching: [u32; MAX_TOUCHING],
+    n_touching: u8,
+}
+
+impl Acc {
+    const EMPTY: Acc =
+        Acc { counts: [0; MAX_MATERIALS], heat: 0.0, touching: [0; MAX_TOUCHING], n_touching: 0 };
+
+    /// Notes another interactor touched (kept sorted, each once, the first 16).
+    fn touch(&mut self, index: u32) {
+        let n = self.n_touching as usize;
+        let at = self.touching[..n].partition_point(|&i| i < index);
+        if (at < n && self.touching[at] == index) || n == MAX_TOUCHING {
+            return;
+        }
+        self.touching.copy_within(at..n, at + 1);
+        self.touching[at] = index;
+        self.n_touching += 1;
+    }
 }
 
 /// The live interactors (by handle index, ascending) and their per-tick contact sums.
@@ -48,7 +73,7 @@ pub struct Interactors {
 
 impl Interactors {
     pub fn add(&mut self, h: Handle) {
-        let acc = Acc { counts: [0; MAX_MATERIALS], heat: 0.0 };
+        let acc = Acc::EMPTY;
         let at = self.list.partition_point(|(i, _)| *i < h.index());
         self.list.insert(at, (h.index(), acc));
     }
@@ -87,8 +112,7 @@ impl Interactors {
 
     pub fn begin_tick(&mut self) {
         for (_, a) in &mut self.list {
-            a.counts = [0; MAX_MATERIALS];
-            a.heat = 0.0;
+            *a = Acc::EMPTY;
         }
     }
 
@@ -105,7 +129,14 @@ impl Interactors {
                     let h = grid.hot(j);
                     let other = table.get(MaterialId(c.mat));
                     let d = Vec2::new(h.x - hi.x, h.y - hi.y).length();
-                    if other.phase == Phase::Interactor || d >= hi.radius + h.radius {
+                    if d >= hi.radius + h.radius {
+                        continue;
+                    }
+                    if other.phase == Phase::Interactor {
+                        let them = p.handle[grid.perm[j] as usize];
+                        if them != *index {
+                            acc.touch(them);
+                        }
                         continue;
                     }
                     counts[c.mat as usize] += 1;
@@ -130,6 +161,7 @@ impl Interactors {
             .filter(|&m| acc.counts[m] > 0)
             .map(|m| MaterialCount { material: MaterialId(m as u8), count: acc.counts[m] })
             .collect();
-        InteractorContacts { touched, heat: acc.heat }
+        let interactors = acc.touching[..acc.n_touching as usize].to_vec();
+        InteractorContacts { touched, heat: acc.heat, interactors }
     }
 }

@@ -95,6 +95,14 @@ fn fs_main(v: VOut) -> @location(0) vec4<f32> {
             acc = over(acc, vec3<f32>(1.0, 0.95, 0.4), smoothstep(0.5, 0.0, body) * 0.35);
             acc = over(acc, vec3<f32>(0.35, 0.95, 0.45), coverage(body));
         }
+        case 4u, 5u: {
+            // Exit: a ring, glowing green once open (4), grey while survivors wait (5).
+            let ring = abs(length(p) - 0.75) - 0.12;
+            let open = v.kind == 4u;
+            let color = select(vec3<f32>(0.5, 0.52, 0.58), vec3<f32>(0.35, 1.0, 0.55), open);
+            acc = over(acc, color, smoothstep(0.5, 0.0, ring) * select(0.15, 0.5, open));
+            acc = over(acc, color, coverage(ring));
+        }
         default: {
             // Enemy: spiky red blob with one eye.
             let a = atan2(p.y, p.x);

@@ -1,0 +1,53 @@
+# Authoring aid for regression cases: flies the ship through waypoints and writes the input
+# script (RON) that does it, by re-running the headless game after each 12-frame segment and
+# steering from the ship's final position and velocity (a proportional controller on velocity).
+#
+#   python3 scripts/autopilot.py LEVEL OUT.inputs.ron 'ROUTE'
+#
+# ROUTE is a JSON list of waypoints {"x", "y"} with optional "r" (how close counts, px),
+# "grab": true (hold the claw), and "until": "rescued" with "count" (stay until that many are
+# rescued) or "completed" (until the level is complete). Needs the release build.
+import json, subprocess, sys, math
+level, out, route = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
+SEG = 12
+BIN = "target/release/magmaflow"
+steps = []  # (frames, mx, my, grab)
+def script_text():
+    parts = []
+    for n, mx, my, g in steps:
+        b = ", buttons: [Grab]" if g else ""
+        parts.append(f"    (frames: {n}, move: ({mx}, {my}){b}),")
+    return "[\n" + "\n".join(parts) + "\n]\n"
+def state():
+    open(out, "w").write(script_text())
+    args = [BIN, "play", "--headless", "--stats-json", level]
+    if steps:
+        args[3:3] = ["--inputs", out]
+    else:
+        args[3:3] = ["--ticks", "1"]
+    d = json.loads(subprocess.run(args, capture_output=True, text=True).stdout)
+    ship = [e for e in d["entities"] if e["kind"] == "ship"][0]["components"]["Body"]
+    return d, ship["pos"], ship["vel"]
+for wp in route:
+    tx, ty, grab, until = wp["x"], wp["y"], wp.get("grab", False), wp.get("until")
+    for it in range(200):
+        d, (x, y), (vx, vy) = state()
+        res = d.get("result") or {}
+        dx, dy = tx - x, ty - y
+        dist = math.hypot(dx, dy)
+        if until == "rescued" and res.get("rescued", 0) >= wp["count"]:
+            break
+        if until == "completed" and res.get("outcome") == "Completed":
+            break
+        if until is None and dist < wp.get("r", 25):
+            break
+        speed = min(380.0, 2.5 * dist)
+        ux, uy = (dx / dist, dy / dist) if dist > 1e-3 else (0, 0)
+        dvx, dvy = ux * speed, uy * speed
+        ax, ay = (dvx - vx) / 0.25, (dvy - vy) / 0.25
+        sx, sy = (ax + 2.2 * vx) / 900.0, (ay - 120.0 + 2.2 * vy) / 900.0
+        m = math.hypot(sx, sy)
+        if m > 1: sx, sy = sx / m, sy / m
+        steps.append((SEG, int(round(sx * 127)), int(round(sy * 127)), grab))
+    print(wp, "reached at frame", sum(s[0] for s in steps), "pos", (round(x), round(y)), "result", res, flush=True)
+open(out, "w").write(script_text())

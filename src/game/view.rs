@@ -1,0 +1,83 @@
+//! A plain view of the game for rendering, sound and the HUD: where the survivors waiting and
+//! the exits are, and the level's result so far. Read once a tick; never the game's internals.
+
+use bevy_ecs::prelude::*;
+use glam::Vec2;
+
+use super::Game;
+use super::goal::{Exit, Finished, Goal, LevelResult, Outcome};
+use super::resources::StableId;
+use super::schedule::TickSet;
+use super::ship::Body;
+use super::ship::ShipDestroyed;
+use super::survivors::{Lost, Rescued};
+use super::survivors::{Survivor, SurvivorState};
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GameView {
+    /// Survivors still waiting to be rescued.
+    pub survivors: Vec<Vec2>,
+    /// Exits and whether each is open.
+    pub exits: Vec<(Vec2, bool)>,
+    /// `None` on a sandbox level (format 1).
+    pub result: Option<LevelResult>,
+    /// What happened this tick (for sound).
+    pub report: TickReport,
+}
+
+/// What happened in the last tick, from its messages: output for sound and effects, rebuilt
+/// every tick, not game state.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct TickReport {
+    pub rescued: u32,
+    pub lost: u32,
+    pub ships_destroyed: u32,
+    pub finished: Option<Outcome>,
+}
+
+/// The report feature: one system after every rule.
+pub fn install(world: &mut World, schedule: &mut Schedule) {
+    world.insert_resource(TickReport::default());
+    schedule.add_systems(report.in_set(TickSet::Field));
+}
+
+fn report(
+    mut out: ResMut<TickReport>,
+    mut rescued: MessageReader<Rescued>,
+    mut lost: MessageReader<Lost>,
+    mut destroyed: MessageReader<ShipDestroyed>,
+    mut finished: MessageReader<Finished>,
+) {
+    *out = TickReport {
+        rescued: rescued.read().count() as u32,
+        lost: lost.read().count() as u32,
+        ships_destroyed: destroyed.read().count() as u32,
+        finished: finished.read().last().map(|f| f.outcome),
+    };
+}
+
+impl Game {
+    /// What is drawn and heard this tick, entities in stable-id order.
+    pub fn view(&mut self) -> GameView {
+        let tick = self.tick();
+        let world = self.world_mut();
+        let mut q = world.query::<(&StableId, &Survivor, &Body)>();
+        let mut survivors: Vec<_> = q
+            .iter(world)
+            .filter(|(_, s, _)| s.state == SurvivorState::Waiting)
+            .map(|(id, _, b)| (*id, b.pos))
+            .collect();
+        survivors.sort_by_key(|(id, _)| *id);
+        let mut q = world.query::<(&StableId, &Exit, &Body)>();
+        let mut exits: Vec<_> = q.iter(world).map(|(id, e, b)| (*id, (b.pos, e.open))).collect();
+        exits.sort_by_key(|(id, _)| *id);
+        let mut q = world.query::<&Goal>();
+        let result = q.iter(world).next().map(|g| LevelResult::of(g, tick));
+        GameView {
+            survivors: survivors.into_iter().map(|(_, p)| p).collect(),
+            exits: exits.into_iter().map(|(_, e)| e).collect(),
+            result,
+            report: *world.resource::<TickReport>(),
+        }
+    }
+}

@@ -1,0 +1,161 @@
+//! The rules of a format-2 level, each driven through `Game::step` with scripted input on a
+//! small test level, asserting the outcome and that it came through interactor messages:
+//! rescue by the claw, survivors lost to magma, the exit and the level's result, failure after
+//! too many losses, and a ship that overheats, explodes and restarts.
+
+mod common;
+
+use magmaflow::game::{EntityHit, EntityKind, Game, Outcome, ShipDestroyed, Touched};
+use magmaflow::input::{InputFrame, button};
+use magmaflow::level::Level;
+
+/// A closed 240 x 200 box of format 2 with `entities` and `pools` (RON lists' insides).
+fn level(ship: (f32, f32), entities: &str, pools: &str) -> Game {
+    let text = format!(
+        "(version: 2, name: \"box\", size: (240, 200), base: Solid,
+          walls: [Carve(points: [(8, 8), (232, 8), (232, 192), (8, 192)])],
+          ship_start: ({}, {}), pools: [{pools}], entities: [{entities}])",
+        ship.0, ship.1
+    );
+    let level = Level::parse(&text, "box.ron", &common::material_names()).expect("the test level is valid");
+    Game::new(&level, common::materials())
+}
+
+fn input(move_x: i8, move_y: i8, grab: bool) -> InputFrame {
+    InputFrame { move_x, move_y, buttons: if grab { button::GRAB } else { 0 }, ..InputFrame::NEUTRAL }
+}
+
+/// Steps `ticks` times with `frame`, collecting what the interactors reported.
+fn run(game: &mut Game, ticks: u32, frame: InputFrame) -> (Vec<EntityHit>, Vec<Touched>) {
+    let (mut hits, mut touched) = (Vec::new(), Vec::new());
+    for _ in 0..ticks {
+        game.step(frame);
+        hits.extend(game.messages::<EntityHit>());
+        touched.extend(game.messages::<Touched>());
+    }
+    (hits, touched)
+}
+
+fn result(game: &mut Game) -> magmaflow::game::LevelResult {
+    game.view().result.expect("a format-2 level has a result")
+}
+
+const SURVIVOR_ON_FLOOR: &str = "Survivor(pos: (120, 186)), Exit(pos: (200, 40))";
+
+#[test]
+fn a_survivor_touched_by_the_grabbing_ship_is_rescued() {
+    // Landing on the survivor without the claw rescues nobody, though the interactors touch.
+    let mut game = level((120.0, 150.0), SURVIVOR_ON_FLOOR, "");
+    let (hits, _) = run(&mut game, 90, input(0, 127, false));
+    let met = |h: &EntityHit| h.with(EntityKind::Survivor).is_some_and(|(_, _, k)| k == EntityKind::Ship);
+    assert!(hits.iter().any(met), "the ship's interactors should touch the survivor's");
+    assert_eq!(result(&mut game).rescued, 0, "without the claw nobody is taken");
+    // With the claw held, the next touch takes them aboard.
+    run(&mut game, 10, input(0, 127, true));
+    let r = result(&mut game);
+    assert_eq!((r.rescued, r.lost), (1, 0));
+    assert!(game.view().survivors.is_empty(), "a rescued survivor no longer stands in the cave");
+    assert!(game.view().exits[0].1, "nobody left waiting: the exit opens");
+    assert_eq!(
+        game.particles().count_by_material()[game.particles().table().interactor().unwrap().index()],
+        9 + 9,
+        "the ship's and the exit's"
+    );
+}
+
+#[test]
+fn a_survivor_the_claw_cannot_reach_is_not_rescued() {
+    let mut game = level((120.0, 40.0), SURVIVOR_ON_FLOOR, "");
+    let (hits, _) = run(&mut game, 60, input(0, 0, true));
+    assert!(hits.iter().all(|h| h.with(EntityKind::Survivor).is_none()), "nothing touched the survivor");
+    assert_eq!(result(&mut game).rescued, 0);
+}
+
+#[test]
+fn magma_poured_on_a_survivor_kills_them_through_their_interactors() {
+    let pools = "(material: \"magma\", shape: Rect(min: (100, 120), max: (140, 150)), spacing: 4.0)";
+    let mut game = level((40.0, 40.0), SURVIVOR_ON_FLOOR, pools);
+    let (_, touched) = run(&mut game, 120, InputFrame::NEUTRAL);
+    let magma = game.particles().table().id("magma").unwrap();
+    assert!(
+        touched.iter().any(|t| t.kind == EntityKind::Survivor && t.material == magma),
+        "magma never touched them"
+    );
+    let r = result(&mut game);
+    assert_eq!((r.rescued, r.lost, r.outcome), (0, 1, Outcome::Playing));
+    assert!(game.view().exits[0].1, "a lost survivor is accounted for: the exit opens");
+}
+
+#[test]
+fn the_exit_completes_the_level_only_once_it_is_open() {
+    // The exit sits above the survivor; flying through it first does nothing.
+    let mut game = level((120.0, 100.0), "Survivor(pos: (120, 186)), Exit(pos: (120, 60))", "");
+    let (hits, _) = run(&mut game, 60, input(0, -127, false));
+    assert!(hits.iter().any(|h| h.with(EntityKind::Exit).is_some_and(|(_, _, k)| k == EntityKind::Ship)));
+    assert_eq!(result(&mut game).outcome, Outcome::Playing, "a closed exit does not end the level");
+    run(&mut game, 120, input(0, 127, true));
+    assert_eq!(result(&mut game).rescued, 1);
+    let mut ticks = 0;
+    while result(&mut game).outcome == Outcome::Playing && ticks < 240 {
+        game.step(input(0, -127, false));
+        ticks += 1;
+    }
+    let r = result(&mut game);
+    assert_eq!((r.outcome, r.rescued, r.lost, r.score), (Outcome::Completed, 1, 0, 1000));
+    assert!(r.time > 2.0 && r.time < 8.0, "finished at {} s", r.time);
+    assert_eq!(game.stats().result.map(|r| r.outcome), Some(Outcome::Completed));
+}
+
+#[test]
+fn more_than_five_survivors_lost_fails_the_level() {
+    let six: Vec<String> = (0..6).map(|i| format!("Survivor(pos: ({}, 186))", 70 + i * 20)).collect();
+    let entities = six.join(", ") + ", Exit(pos: (200, 40))";
+    let pools = "(material: \"magma\", shape: Rect(min: (60, 130), max: (190, 160)), spacing: 4.0)";
+    let mut game = level((40.0, 40.0), &entities, pools);
+    run(&mut game, 180, InputFrame::NEUTRAL);
+    let r = result(&mut game);
+    assert_eq!((r.lost, r.outcome), (6, Outcome::Failed));
+}
+
+#[test]
+fn an_overheated_ship_explodes_and_restarts_at_its_spawn_point() {
+    let pools = "(material: \"magma\", shape: Rect(min: (10, 120), max: (230, 190)), spacing: 4.0)";
+    let mut game = level((120.0, 60.0), "Exit(pos: (40, 40))", pools);
+    let mut destroyed = Vec::new();
+    for _ in 0..600 {
+        game.step(input(0, 127, false));
+        destroyed.extend(game.messages::<ShipDestroyed>());
+        if !destroyed.is_empty() {
+            break;
+        }
+    }
+    let boom = destroyed.first().expect("ten seconds in magma should destroy the ship");
+    assert!(boom.at.y > 110.0, "it exploded in the magma, at {}", boom.at);
+    let ship = game.ship().unwrap();
+    assert_eq!((ship.pos.x, ship.pos.y), (120.0, 60.0), "the next ship starts at the spawn point");
+    assert_eq!(game.ship_heat(), 0.0);
+    assert_eq!(result(&mut game).ships_lost, 1);
+}
+
+#[test]
+fn the_game_with_survivors_and_an_exit_hashes_the_same_on_1_2_and_3_threads() {
+    let run_on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let pools = "(material: \"magma\", shape: Rect(min: (150, 150), max: (200, 190)), spacing: 4.0),
+                         (material: \"water\", shape: Rect(min: (12, 160), max: (100, 190)), spacing: 4.0)";
+            let entities = "Survivor(pos: (120, 186)), Survivor(pos: (190, 140)), Exit(pos: (40, 40))";
+            let mut game = level((120.0, 100.0), entities, pools);
+            let hashes: Vec<u64> = (0..400)
+                .map(|t| {
+                    game.step(InputFrame { buttons: button::GRAB, ..common::scripted_input(t, 0) });
+                    game.state_hash()
+                })
+                .collect();
+            (hashes, result(&mut game))
+        })
+    };
+    let one = run_on(1);
+    assert_eq!(one, run_on(2));
+    assert_eq!(one, run_on(3));
+}
