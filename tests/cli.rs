@@ -309,7 +309,10 @@ fn a_snapshot_resumes_a_replay_and_the_sync_test_and_trace_run() {
     let lines: Vec<serde_json::Value> =
         std::fs::read_to_string(&trace).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     assert_eq!(lines.iter().map(|l| l["tick"].as_u64().unwrap()).collect::<Vec<_>>(), [100, 200, 300]);
-    assert_eq!(lines[2]["particles"]["by_material"]["water"]["count"], 5405 + 600);
+    // The spring's 600 on the pool's 5,405; what the missiles' blasts boiled is steam now.
+    let count = |m: &str| lines[2]["particles"]["by_material"][m]["count"].as_u64().unwrap();
+    assert_eq!(count("water") + count("steam"), 5405 + 600);
+    assert!(count("steam") > 0, "the missiles fired into the lake boil some of it");
     assert_eq!(lines[2]["entities"][1]["kind"], "ship");
 
     let damaged = dir.join("damaged.snap");
@@ -333,11 +336,11 @@ fn a_replay_folder_prints_a_line_per_case_a_summary_and_junit() {
     let junit = dir.join("junit.xml").display().to_string();
     let out = magmaflow(&["replay", "--verify", dir.to_str().unwrap(), "--junit", &junit]);
     assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+    let said = stdout(&out);
     assert!(
-        stdout(&out)
-            .contains("FAIL fly: particles.by_material.water.count is 6005 at the end, expected 99999..="),
-        "{}",
-        stdout(&out)
+        said.contains("FAIL fly: particles.by_material.water.count is ")
+            && said.contains(" at the end, expected 99999..="),
+        "{said}"
     );
     assert!(stdout(&out).contains("replays: 0 passed, 1 failed"));
     assert!(std::fs::read_to_string(&junit).unwrap().contains("failures=\"1\""));

@@ -159,3 +159,83 @@ fn the_game_with_survivors_and_an_exit_hashes_the_same_on_1_2_and_3_threads() {
     assert_eq!(one, run_on(2));
     assert_eq!(one, run_on(3));
 }
+
+fn fire_right() -> InputFrame {
+    InputFrame { aim_x: 127, buttons: button::FIRE, ..InputFrame::NEUTRAL }
+}
+
+/// Steps with `frame` and returns every missile explosion and the furthest x a missile reached.
+fn shoot(game: &mut Game, ticks: u32, frame: InputFrame) -> (Vec<magmaflow::game::Exploded>, f32) {
+    let (mut booms, mut furthest) = (Vec::new(), 0.0f32);
+    for _ in 0..ticks {
+        game.step(frame);
+        booms.extend(game.messages::<magmaflow::game::Exploded>());
+        furthest = game.view().missiles.iter().map(|(p, _)| p.x).fold(furthest, f32::max);
+    }
+    (booms, furthest)
+}
+
+#[test]
+fn a_missile_fired_at_a_1px_wall_explodes_on_it_and_does_not_pass_through() {
+    let text = "(version: 2, name: \"wall\", size: (240, 200), base: Solid,
+        walls: [Carve(points: [(8, 8), (232, 8), (232, 192), (8, 192)]),
+                Solid(points: [(150, 8), (151, 8), (151, 192), (150, 192)])],
+        ship_start: (60, 100), entities: [Exit(pos: (200, 40))])";
+    let level = Level::parse(text, "wall.ron", &common::material_names()).unwrap();
+    assert!(level.walls.is_wall(150, 100) && !level.walls.is_wall(151, 100), "the wall is one pixel wide");
+    let mut game = Game::new(&level, common::materials());
+    let (booms, furthest) = shoot(&mut game, 60, fire_right());
+    assert!(booms.len() >= 4, "a missile every 12 ticks, each exploding on the wall: {}", booms.len());
+    for b in &booms {
+        assert!((140.0..150.0).contains(&b.at.x), "exploded at {} (the wall is at x = 150)", b.at);
+    }
+    assert!(furthest < 150.0, "a missile got to x = {furthest}, through the wall");
+    assert!(game.ship_heat() > 0.0, "firing heats the ship");
+}
+
+#[test]
+fn missiles_pass_through_water_but_magma_slows_them_to_a_stop() {
+    let with = |material: &str| {
+        let pools =
+            format!("(material: \"{material}\", shape: Rect(min: (100, 80), max: (200, 120)), spacing: 4.0)");
+        let text = format!(
+            "(version: 2, name: \"pool\", size: (400, 200), base: Solid,
+              walls: [Carve(points: [(8, 8), (392, 8), (392, 192), (8, 192)]),
+                      Solid(points: [(90, 121), (210, 121), (210, 192), (90, 192)])],
+              ship_start: (60, 100), pools: [{pools}], entities: [Exit(pos: (40, 40))])"
+        );
+        let level = Level::parse(&text, "pool.ron", &common::material_names()).unwrap();
+        let mut game = Game::new(&level, common::materials());
+        let fire_once = [fire_right()]
+            .into_iter()
+            .chain(std::iter::repeat_n(InputFrame { aim_x: 127, ..InputFrame::NEUTRAL }, 150));
+        let mut booms = Vec::new();
+        for f in fire_once {
+            game.step(f);
+            booms.extend(game.messages::<magmaflow::game::Exploded>());
+        }
+        booms.first().map(|b| b.at.x).expect("the missile explodes")
+    };
+    let (through_water, in_magma) = (with("water"), with("magma"));
+    assert!(
+        through_water > 380.0,
+        "through water the missile reaches the far wall, exploded at x = {through_water}"
+    );
+    assert!(in_magma < 220.0, "magma should stop the missile, it exploded at x = {in_magma}");
+}
+
+#[test]
+fn a_missile_blast_detonates_explosives_and_kills_a_survivor_it_hits() {
+    let pools = "(material: \"explosive\", shape: Rect(min: (150, 170), max: (180, 190)), spacing: 4.0)";
+    let mut game = level((40.0, 180.0), "Survivor(pos: (110, 186)), Exit(pos: (200, 40))", pools);
+    let mut detonated = 0;
+    let mut lost = Vec::new();
+    for _ in 0..90 {
+        game.step(fire_right());
+        detonated += game.particles().explosions().len();
+        lost.extend(game.messages::<magmaflow::game::Lost>());
+    }
+    assert_eq!(lost.len(), 1, "the first missile hits the survivor in its way");
+    assert_eq!(lost[0].cause, magmaflow::game::Cause::Missile);
+    assert!(detonated > 5, "the next missiles' blasts should set off the explosives, {detonated} went off");
+}

@@ -27,8 +27,9 @@ pub struct SceneBuilder {
     message: String,
 }
 
-/// The exit's drawn half-size, px.
+/// The exit's and a missile's drawn half-sizes, px.
 const EXIT_SPRITE_RADIUS: f32 = 14.0;
+const MISSILE_SPRITE_RADIUS: f32 = 7.0;
 
 /// The HUD line for a result: what is left to do, or how the level ended.
 fn result_message(result: Option<&LevelResult>) -> String {
@@ -149,6 +150,12 @@ impl SceneBuilder {
             angle: 0.0,
             kind: if *open { SpriteKind::ExitOpen } else { SpriteKind::ExitClosed },
             radius: EXIT_SPRITE_RADIUS,
+        }));
+        self.sprites.extend(view.missiles.iter().map(|(p, angle)| Sprite {
+            pos: p.to_array(),
+            angle: *angle,
+            kind: SpriteKind::Missile,
+            radius: MISSILE_SPRITE_RADIUS,
         }));
         let paused = game.paused();
         let time = game.tick() as f32 / crate::game::TICK_HZ as f32;

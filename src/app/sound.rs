@@ -8,6 +8,8 @@ use crate::game::Game;
 
 /// Heat gauge above which the warning beeps (the audio layer spaces the beeps out).
 const OVERHEAT_AT: f32 = 0.8;
+/// The size a missile's explosion sounds (world px, as the sim's explosions report theirs).
+const MISSILE_BLAST_SOUND: f32 = 40.0;
 /// Splashes per tick worth a sound; the rest of a big splash is the same noise.
 const SPLASHES_PER_TICK: usize = 3;
 
@@ -40,4 +42,9 @@ pub fn tick_sounds(game: &mut Game, out: &mut Vec<SoundEvent>) {
     let report = game.view().report;
     out.extend(std::iter::repeat_n(SoundEvent::Rescue, report.rescued as usize));
     out.extend(std::iter::repeat_n(SoundEvent::ShipDestroyed, report.ships_destroyed as usize));
+    out.extend(std::iter::repeat_n(SoundEvent::MissileLaunch, report.missiles_launched as usize));
+    out.extend(std::iter::repeat_n(
+        SoundEvent::Explosion { size: MISSILE_BLAST_SOUND },
+        report.missiles_exploded as usize,
+    ));
 }

@@ -5,6 +5,7 @@
 mod goal;
 mod hash;
 mod interactors;
+mod missiles;
 mod particles;
 mod resources;
 mod rules;
@@ -21,6 +22,7 @@ use glam::Vec2;
 pub use goal::{Exit, Finished, Goal, LevelResult, MAX_LOST, Outcome};
 pub use hash::{StateHasher, canonical_bits};
 pub use interactors::{EntityHit, Heated, Interactors, Touched};
+pub use missiles::{Exploded, Launcher, MISSILE_SPEED, Missile};
 pub use particles::{Emitter, Particles};
 pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInput};
 pub use rules::ShipHeat;
@@ -28,7 +30,7 @@ pub use schedule::{Tick, TickSet, new_tick_schedule};
 pub use ship::{Body, SHIP_RADIUS, Ship, ShipDestroyed, SpawnPoint};
 pub use state::{ColumnSnapshot, GameState, StateComponent, StateDiff, StateRegistry};
 pub use stats::{EntityStats, MaterialStats, ParticleStats, Stats};
-pub use survivors::{Lost, Rescued, SURVIVOR_RADIUS, Survivor, SurvivorState};
+pub use survivors::{Cause, Lost, Rescued, SURVIVOR_RADIUS, Survivor, SurvivorState};
 pub use view::{GameView, TickReport};
 
 use crate::input::{InputFrame, button};
@@ -55,6 +57,7 @@ pub enum EntityKind {
     Exit,
     /// The level itself (its goal and result).
     Level,
+    Missile,
 }
 
 impl StateComponent for EntityKind {
@@ -88,6 +91,7 @@ impl Game {
         ship::install(&mut world, &mut schedule, level);
         interactors::install(&mut world, &mut schedule);
         rules::install(&mut world, &mut schedule);
+        missiles::install(&mut world, &mut schedule);
         survivors::install(&mut world, &mut schedule, level);
         goal::install(&mut world, &mut schedule, level);
         view::install(&mut world, &mut schedule);

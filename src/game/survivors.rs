@@ -1,7 +1,7 @@
 //! Survivors (the talk's "Shooter overview": a cave-rescue shooter): they stand where the level
 //! puts them until the ship's claw takes them (the grab button held while the ship's
-//! interactors touch theirs), or magma or toxic gas reaches their own interactors. Every
-//! rescue and loss is a message, and both come from interactor contacts only.
+//! interactors touch theirs), or magma, toxic gas or a missile reaches their own interactors.
+//! Every rescue and loss is a message, and both come from interactor contacts only.
 
 use bevy_ecs::message::MessageRegistry;
 use bevy_ecs::prelude::*;
@@ -46,11 +46,20 @@ pub struct Rescued {
     pub by: StableId,
 }
 
-/// A survivor died: `cause` is the material that touched them.
+/// What killed a survivor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cause {
+    /// Particles of this material touched them.
+    Material(MaterialId),
+    /// A missile hit them.
+    Missile,
+}
+
+/// A survivor died.
 #[derive(Message, Clone, Copy, Debug, PartialEq)]
 pub struct Lost {
     pub survivor: StableId,
-    pub cause: MaterialId,
+    pub cause: Cause,
 }
 
 /// The materials that kill survivors, by id (resolved from the table once).
@@ -88,22 +97,26 @@ pub(super) fn rescue_and_loss(
     mut lost: MessageWriter<Lost>,
 ) {
     let grabbing = input.0.pressed(button::GRAB);
-    let claws: Vec<(StableId, StableId)> = hits
-        .read()
-        .filter_map(|h| h.with(EntityKind::Survivor))
-        .filter(|(_, _, other)| *other == EntityKind::Ship && grabbing)
-        .map(|(s, ship, _)| (s, ship))
+    let met: Vec<(StableId, StableId, EntityKind)> =
+        hits.read().filter_map(|h| h.with(EntityKind::Survivor)).collect();
+    let claws: Vec<(StableId, StableId)> = met
+        .iter()
+        .filter(|(_, _, k)| *k == EntityKind::Ship && grabbing)
+        .map(|(s, ship, _)| (*s, *ship))
         .collect();
-    let burns: Vec<(StableId, MaterialId)> = touched
+    let mut harms: Vec<(StableId, Cause)> = touched
         .read()
         .filter(|t| t.kind == EntityKind::Survivor && t.count > 0 && lethal.0.contains(&t.material))
-        .map(|t| (t.owner, t.material))
+        .map(|t| (t.owner, Cause::Material(t.material)))
         .collect();
+    harms.extend(
+        met.iter().filter(|(_, _, k)| *k == EntityKind::Missile).map(|(s, _, _)| (*s, Cause::Missile)),
+    );
     let mut list: Vec<_> =
         survivors.iter_mut().filter(|(_, s, _)| s.state == SurvivorState::Waiting).collect();
     list.sort_by_key(|(id, ..)| **id);
     for (id, mut survivor, mut ring) in list {
-        let outcome = match (burns.iter().find(|(s, _)| s == id), claws.iter().find(|(s, _)| s == id)) {
+        let outcome = match (harms.iter().find(|(s, _)| s == id), claws.iter().find(|(s, _)| s == id)) {
             (Some(&(_, cause)), _) => {
                 lost.write(Lost { survivor: *id, cause });
                 SurvivorState::Lost

@@ -6,6 +6,7 @@ use glam::Vec2;
 
 use super::Game;
 use super::goal::{Exit, Finished, Goal, LevelResult, Outcome};
+use super::missiles::{Exploded, Missile};
 use super::resources::StableId;
 use super::schedule::TickSet;
 use super::ship::Body;
@@ -19,6 +20,8 @@ pub struct GameView {
     pub survivors: Vec<Vec2>,
     /// Exits and whether each is open.
     pub exits: Vec<(Vec2, bool)>,
+    /// Missiles in flight: position and heading (radians).
+    pub missiles: Vec<(Vec2, f32)>,
     /// `None` on a sandbox level (format 1).
     pub result: Option<LevelResult>,
     /// What happened this tick (for sound).
@@ -32,6 +35,8 @@ pub struct TickReport {
     pub rescued: u32,
     pub lost: u32,
     pub ships_destroyed: u32,
+    pub missiles_launched: u32,
+    pub missiles_exploded: u32,
     pub finished: Option<Outcome>,
 }
 
@@ -47,11 +52,15 @@ fn report(
     mut lost: MessageReader<Lost>,
     mut destroyed: MessageReader<ShipDestroyed>,
     mut finished: MessageReader<Finished>,
+    mut exploded: MessageReader<Exploded>,
+    launched: Query<&Missile, Added<Missile>>,
 ) {
     *out = TickReport {
         rescued: rescued.read().count() as u32,
         lost: lost.read().count() as u32,
         ships_destroyed: destroyed.read().count() as u32,
+        missiles_launched: launched.iter().count() as u32,
+        missiles_exploded: exploded.read().count() as u32,
         finished: finished.read().last().map(|f| f.outcome),
     };
 }
@@ -71,11 +80,16 @@ impl Game {
         let mut q = world.query::<(&StableId, &Exit, &Body)>();
         let mut exits: Vec<_> = q.iter(world).map(|(id, e, b)| (*id, (b.pos, e.open))).collect();
         exits.sort_by_key(|(id, _)| *id);
+        let mut q = world.query::<(&StableId, &Missile, &Body)>();
+        let mut missiles: Vec<_> =
+            q.iter(world).map(|(id, _, b)| (*id, (b.pos, libm::atan2f(b.vel.y, b.vel.x)))).collect();
+        missiles.sort_by_key(|(id, _)| *id);
         let mut q = world.query::<&Goal>();
         let result = q.iter(world).next().map(|g| LevelResult::of(g, tick));
         GameView {
             survivors: survivors.into_iter().map(|(_, p)| p).collect(),
             exits: exits.into_iter().map(|(_, e)| e).collect(),
+            missiles: missiles.into_iter().map(|(_, m)| m).collect(),
             result,
             report: *world.resource::<TickReport>(),
         }
