@@ -109,6 +109,9 @@ enum BenchTarget {
     Render,
     /// Headless replay of each shipped level: ticks per second, replay size per minute.
     Replay,
+    /// Each shipped level played by a pilot that flies and fires: ms per tick, split into the
+    /// particle step and the game's other systems.
+    Game,
 }
 
 fn main() -> ExitCode {
@@ -295,6 +298,11 @@ fn bench(
                 ))
             }
         }
+        BenchTarget::Game => shipped_levels().and_then(|levels| {
+            let table = materials().ok_or("the material table does not load")?;
+            let rows = cli::bench_game::run(&levels, &table, &threads)?;
+            report(&rows, json, || cli::bench_game::markdown(&rows))
+        }),
         BenchTarget::Replay => shipped_levels().and_then(|levels| {
             let table = materials().ok_or("the material table does not load")?;
             let rows = cli::bench_replay::run(&levels, &table, &threads)?;

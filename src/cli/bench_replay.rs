@@ -29,7 +29,7 @@ pub struct ReplayBenchRow {
 }
 
 /// The circling pilot: the stick sweeps round, fire pulses every half second.
-fn pilot(frame: u64) -> InputFrame {
+pub fn pilot(frame: u64) -> InputFrame {
     let t = frame as f32 / 45.0;
     InputFrame {
         move_x: (libm::cosf(t) * 127.0) as i8,
