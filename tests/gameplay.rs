@@ -239,3 +239,37 @@ fn a_missile_blast_detonates_explosives_and_kills_a_survivor_it_hits() {
     assert_eq!(lost[0].cause, magmaflow::game::Cause::Missile);
     assert!(detonated > 5, "the next missiles' blasts should set off the explosives, {detonated} went off");
 }
+
+#[test]
+fn a_gem_the_ship_touches_is_collected_for_score() {
+    let mut game =
+        level((120.0, 150.0), "Gem(pos: (120, 186)), Gem(pos: (200, 60)), Exit(pos: (40, 40))", "");
+    let (hits, _) = run(&mut game, 90, input(0, 127, false));
+    assert!(hits.iter().any(|h| h.with(EntityKind::Gem).is_some_and(|(_, _, k)| k == EntityKind::Ship)));
+    let r = result(&mut game);
+    assert_eq!((r.gems, r.gems_total, r.score), (1, 2, 500), "one of two gems taken");
+    assert_eq!(game.view().gems.len(), 1, "the collected gem is gone from the cave");
+}
+
+#[test]
+fn a_ship_lost_after_a_checkpoint_restarts_at_the_checkpoint() {
+    let pools = "(material: \"magma\", shape: Rect(min: (10, 150), max: (230, 190)), spacing: 4.0)";
+    let mut game = level((40.0, 60.0), "Checkpoint(pos: (120, 60)), Exit(pos: (200, 30))", pools);
+    run(&mut game, 40, input(127, -20, false));
+    assert!(game.view().checkpoints[0].1, "the ship flew through the checkpoint");
+    let mut destroyed = 0;
+    for _ in 0..600 {
+        game.step(input(0, 127, false));
+        destroyed += game.messages::<ShipDestroyed>().len();
+        if destroyed > 0 {
+            break;
+        }
+    }
+    assert_eq!(destroyed, 1, "held in the magma the ship explodes");
+    let ship = game.ship().unwrap();
+    assert_eq!(
+        (ship.pos.x, ship.pos.y),
+        (120.0, 60.0),
+        "and the next starts at the checkpoint, not the level's start"
+    );
+}

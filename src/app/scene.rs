@@ -27,9 +27,11 @@ pub struct SceneBuilder {
     message: String,
 }
 
-/// The exit's and a missile's drawn half-sizes, px.
+/// The drawn half-sizes of the exit, a missile, a gem and a checkpoint, px.
 const EXIT_SPRITE_RADIUS: f32 = 14.0;
 const MISSILE_SPRITE_RADIUS: f32 = 7.0;
+const GEM_SPRITE_RADIUS: f32 = 7.0;
+const CHECKPOINT_SPRITE_RADIUS: f32 = 12.0;
 
 /// The HUD line for a result: what is left to do, or how the level ended.
 fn result_message(result: Option<&LevelResult>) -> String {
@@ -150,6 +152,18 @@ impl SceneBuilder {
             angle: 0.0,
             kind: if *open { SpriteKind::ExitOpen } else { SpriteKind::ExitClosed },
             radius: EXIT_SPRITE_RADIUS,
+        }));
+        self.sprites.extend(view.gems.iter().map(|p| Sprite {
+            pos: p.to_array(),
+            angle: 0.0,
+            kind: SpriteKind::Gem,
+            radius: GEM_SPRITE_RADIUS,
+        }));
+        self.sprites.extend(view.checkpoints.iter().map(|(p, reached)| Sprite {
+            pos: p.to_array(),
+            angle: 0.0,
+            kind: if *reached { SpriteKind::CheckpointReached } else { SpriteKind::Checkpoint },
+            radius: CHECKPOINT_SPRITE_RADIUS,
         }));
         self.sprites.extend(view.missiles.iter().map(|(p, angle)| Sprite {
             pos: p.to_array(),

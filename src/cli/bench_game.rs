@@ -29,7 +29,11 @@ pub struct GameBenchRow {
     pub particles_at_end: usize,
 }
 
-pub fn run(levels: &[PathBuf], table: &MaterialTable, threads: &[usize]) -> Result<Vec<GameBenchRow>, String> {
+pub fn run(
+    levels: &[PathBuf],
+    table: &MaterialTable,
+    threads: &[usize],
+) -> Result<Vec<GameBenchRow>, String> {
     let mut rows = Vec::new();
     for path in levels {
         let level = Level::load(path, &table.names()).map_err(|e| e.to_string())?;
@@ -77,7 +81,14 @@ pub fn markdown(rows: &[GameBenchRow]) -> String {
     for r in rows {
         s += &format!(
             "| {} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.1} | {} |\n",
-            r.level, r.threads, r.tick_ms_median, r.tick_ms_p95, r.step_ms_median, r.systems_ms_median, r.systems_percent, r.particles_at_end
+            r.level,
+            r.threads,
+            r.tick_ms_median,
+            r.tick_ms_p95,
+            r.step_ms_median,
+            r.systems_ms_median,
+            r.systems_percent,
+            r.particles_at_end
         );
     }
     s

@@ -1,6 +1,6 @@
 //! The level's goal: the exit opens once every survivor is rescued or lost, and the ship flying
 //! into it (its interactors touching the exit's) completes the level; more than `MAX_LOST`
-//! survivors lost fails it. The result (rescued, lost, time, ships lost, score) is game state
+//! survivors lost fails it. The result (rescued, lost, gems, time, ships lost, score) is game state
 //! on a level entity, so replays and regression tests can assert it.
 
 use bevy_ecs::message::MessageRegistry;
@@ -9,6 +9,7 @@ use glam::Vec2;
 
 use super::EntityKind;
 use super::interactors::{EntityHit, Ring, spawn_standing};
+use super::items::GemCollected;
 use super::resources::{IdAllocator, StableId, TICK_HZ, TickCount};
 use super::schedule::TickSet;
 use super::ship::ShipDestroyed;
@@ -20,6 +21,7 @@ use crate::level::{EntitySpec, Level};
 pub const MAX_LOST: u32 = 5;
 /// Score per survivor rescued, and what a lost survivor and a lost ship cost.
 pub const RESCUE_SCORE: u32 = 1000;
+pub const GEM_SCORE: u32 = 500;
 pub const LOST_COST: u32 = 250;
 pub const SHIP_COST: u32 = 100;
 const EXIT_RING: Ring = Ring { radius: 12.0, count: 8, each: 4.0 };
@@ -46,13 +48,16 @@ pub struct Goal {
     pub rescued: u32,
     pub lost: u32,
     pub ships_lost: u32,
+    pub gems: u32,
+    pub gems_total: u32,
     /// The tick the outcome was decided.
     pub finished_at: Option<u64>,
 }
 
 impl Goal {
     pub fn score(&self) -> u32 {
-        (self.rescued * RESCUE_SCORE).saturating_sub(self.lost * LOST_COST + self.ships_lost * SHIP_COST)
+        (self.rescued * RESCUE_SCORE + self.gems * GEM_SCORE)
+            .saturating_sub(self.lost * LOST_COST + self.ships_lost * SHIP_COST)
     }
 
     /// Rescued or lost: nobody left waiting.
@@ -83,6 +88,8 @@ pub struct LevelResult {
     pub rescued: u32,
     pub lost: u32,
     pub ships_lost: u32,
+    pub gems: u32,
+    pub gems_total: u32,
     pub score: u32,
     /// Seconds of play until the outcome (or so far).
     pub time: f32,
@@ -97,6 +104,8 @@ impl LevelResult {
             rescued: goal.rescued,
             lost: goal.lost,
             ships_lost: goal.ships_lost,
+            gems: goal.gems,
+            gems_total: goal.gems_total,
             score: goal.score(),
             time: ticks as f32 / TICK_HZ as f32,
         }
@@ -112,10 +121,19 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
     if level.file.is_sandbox() {
         return;
     }
-    let survivors =
-        level.file.entities.iter().filter(|e| matches!(e, EntitySpec::Survivor { .. })).count() as u32;
-    let goal =
-        Goal { outcome: Outcome::Playing, survivors, rescued: 0, lost: 0, ships_lost: 0, finished_at: None };
+    let count = |f: fn(&EntitySpec) -> bool| level.file.entities.iter().filter(|e| f(e)).count() as u32;
+    let survivors = count(|e| matches!(e, EntitySpec::Survivor { .. }));
+    let gems_total = count(|e| matches!(e, EntitySpec::Gem { .. }));
+    let goal = Goal {
+        outcome: Outcome::Playing,
+        survivors,
+        rescued: 0,
+        lost: 0,
+        ships_lost: 0,
+        gems: 0,
+        gems_total,
+        finished_at: None,
+    };
     let id = world.resource_mut::<IdAllocator>().allocate();
     world.spawn((id, EntityKind::Level, goal));
     for spec in &level.file.entities {
@@ -129,7 +147,11 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
         );
     }
     schedule.add_systems(
-        (tally, leave_through_exit).chain().in_set(TickSet::Rules).after(super::survivors::rescue_and_loss),
+        (tally, leave_through_exit)
+            .chain()
+            .in_set(TickSet::Rules)
+            .after(super::survivors::rescue_and_loss)
+            .after(super::items::collect_gems),
     );
 }
 
@@ -140,12 +162,14 @@ fn tally(
     mut rescued: MessageReader<Rescued>,
     mut lost: MessageReader<Lost>,
     mut destroyed: MessageReader<ShipDestroyed>,
+    mut gems: MessageReader<GemCollected>,
     mut goals: Query<&mut Goal>,
     mut exits: Query<&mut Exit>,
     mut finished: MessageWriter<Finished>,
 ) {
     let (r, l, d) =
         (rescued.read().count() as u32, lost.read().count() as u32, destroyed.read().count() as u32);
+    let g = gems.read().count() as u32;
     for mut goal in &mut goals {
         if goal.outcome != Outcome::Playing {
             continue;
@@ -153,6 +177,7 @@ fn tally(
         goal.rescued += r;
         goal.lost += l;
         goal.ships_lost += d;
+        goal.gems += g;
         if goal.lost > MAX_LOST {
             goal.outcome = Outcome::Failed;
             goal.finished_at = Some(tick.0 + 1);

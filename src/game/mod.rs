@@ -5,6 +5,7 @@
 mod goal;
 mod hash;
 mod interactors;
+mod items;
 mod missiles;
 mod particles;
 mod resources;
@@ -22,6 +23,7 @@ use glam::Vec2;
 pub use goal::{Exit, Finished, Goal, LevelResult, MAX_LOST, Outcome};
 pub use hash::{StateHasher, canonical_bits};
 pub use interactors::{EntityHit, Heated, Interactors, Touched};
+pub use items::{Checkpoint, CheckpointReached, Gem, GemCollected};
 pub use missiles::{Exploded, Launcher, MISSILE_SPEED, Missile};
 pub use particles::{Emitter, Particles};
 pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInput};
@@ -58,6 +60,8 @@ pub enum EntityKind {
     /// The level itself (its goal and result).
     Level,
     Missile,
+    Gem,
+    Checkpoint,
 }
 
 impl StateComponent for EntityKind {
@@ -93,6 +97,7 @@ impl Game {
         rules::install(&mut world, &mut schedule);
         missiles::install(&mut world, &mut schedule);
         survivors::install(&mut world, &mut schedule, level);
+        items::install(&mut world, &mut schedule, level);
         goal::install(&mut world, &mut schedule, level);
         view::install(&mut world, &mut schedule);
 

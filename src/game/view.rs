@@ -6,6 +6,7 @@ use glam::Vec2;
 
 use super::Game;
 use super::goal::{Exit, Finished, Goal, LevelResult, Outcome};
+use super::items::{Checkpoint, Gem};
 use super::missiles::{Exploded, Missile};
 use super::resources::StableId;
 use super::schedule::TickSet;
@@ -22,6 +23,10 @@ pub struct GameView {
     pub exits: Vec<(Vec2, bool)>,
     /// Missiles in flight: position and heading (radians).
     pub missiles: Vec<(Vec2, f32)>,
+    /// Gems not yet collected.
+    pub gems: Vec<Vec2>,
+    /// Checkpoints and whether the ship has reached each.
+    pub checkpoints: Vec<(Vec2, bool)>,
     /// `None` on a sandbox level (format 1).
     pub result: Option<LevelResult>,
     /// What happened this tick (for sound).
@@ -84,12 +89,21 @@ impl Game {
         let mut missiles: Vec<_> =
             q.iter(world).map(|(id, _, b)| (*id, (b.pos, libm::atan2f(b.vel.y, b.vel.x)))).collect();
         missiles.sort_by_key(|(id, _)| *id);
+        let mut q = world.query::<(&StableId, &Gem, &Body)>();
+        let mut gems: Vec<_> =
+            q.iter(world).filter(|(_, g, _)| !g.collected).map(|(id, _, b)| (*id, b.pos)).collect();
+        gems.sort_by_key(|(id, _)| *id);
+        let mut q = world.query::<(&StableId, &Checkpoint, &Body)>();
+        let mut checkpoints: Vec<_> = q.iter(world).map(|(id, c, b)| (*id, (b.pos, c.reached))).collect();
+        checkpoints.sort_by_key(|(id, _)| *id);
         let mut q = world.query::<&Goal>();
         let result = q.iter(world).next().map(|g| LevelResult::of(g, tick));
         GameView {
             survivors: survivors.into_iter().map(|(_, p)| p).collect(),
             exits: exits.into_iter().map(|(_, e)| e).collect(),
             missiles: missiles.into_iter().map(|(_, m)| m).collect(),
+            gems: gems.into_iter().map(|(_, g)| g).collect(),
+            checkpoints: checkpoints.into_iter().map(|(_, c)| c).collect(),
             result,
             report: *world.resource::<TickReport>(),
         }

@@ -14,7 +14,8 @@
 //!     ship_start: (200, 150),
 //!     pools: [(material: "water", shape: Rect(min: (800, 500), max: (1200, 670)), spacing: 4.0)],
 //!     emitters: [(material: "magma", pos: (100, 60), velocity: (30, 0), rate: 20.0)],
-//!     entities: [Survivor(pos: (900, 480)), Exit(pos: (100, 120))],   // format 2
+//!     entities: [Survivor(pos: (900, 480)), Gem(pos: (640, 300)), Checkpoint(pos: (700, 200)),
+//!                Exit(pos: (100, 120))],                             // format 2
 //! )
 //! ```
 
@@ -60,12 +61,19 @@ pub enum EntitySpec {
     Survivor { pos: (f32, f32) },
     /// Where the ship leaves once every survivor is rescued or lost.
     Exit { pos: (f32, f32) },
+    /// A gem to collect for score.
+    Gem { pos: (f32, f32) },
+    /// Once the ship touches it, a lost ship restarts here.
+    Checkpoint { pos: (f32, f32) },
 }
 
 impl EntitySpec {
     pub fn pos(&self) -> (f32, f32) {
         match self {
-            EntitySpec::Survivor { pos } | EntitySpec::Exit { pos } => *pos,
+            EntitySpec::Survivor { pos }
+            | EntitySpec::Exit { pos }
+            | EntitySpec::Gem { pos }
+            | EntitySpec::Checkpoint { pos } => *pos,
         }
     }
 }

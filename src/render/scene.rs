@@ -108,6 +108,9 @@ pub enum SpriteKind {
     Enemy = 3,
     ExitOpen = 4,
     ExitClosed = 5,
+    Gem = 6,
+    CheckpointReached = 7,
+    Checkpoint = 8,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -103,6 +103,22 @@ fn fs_main(v: VOut) -> @location(0) vec4<f32> {
             acc = over(acc, color, smoothstep(0.5, 0.0, ring) * select(0.15, 0.5, open));
             acc = over(acc, color, coverage(ring));
         }
+        case 6u: {
+            // Gem: a cyan diamond with a glint.
+            let r = vec2<f32>(p.x + p.y, p.y - p.x) * 0.7071;
+            let gem = sd_box(r, vec2<f32>(0.55, 0.55), 0.05);
+            acc = over(acc, vec3<f32>(0.4, 1.0, 1.0), smoothstep(0.45, 0.0, gem) * 0.4);
+            acc = over(acc, vec3<f32>(0.3, 0.85, 0.95), coverage(gem));
+            acc = over(acc, vec3<f32>(1.0, 1.0, 1.0), coverage(sd_circle(p - vec2<f32>(-0.2, -0.25), 0.12)));
+        }
+        case 7u, 8u: {
+            // Checkpoint: a post with a flag, green once the ship has touched it (7).
+            let post = sd_box(p - vec2<f32>(-0.4, 0.0), vec2<f32>(0.08, 0.9), 0.02);
+            let flag = sd_triangle(p, vec2<f32>(-0.32, -0.85), vec2<f32>(0.7, -0.55), vec2<f32>(-0.32, -0.25));
+            let color = select(vec3<f32>(0.6, 0.6, 0.65), vec3<f32>(0.35, 1.0, 0.55), v.kind == 7u);
+            acc = over(acc, vec3<f32>(0.75, 0.75, 0.78), coverage(post));
+            acc = over(acc, color, coverage(flag));
+        }
         default: {
             // Enemy: spiky red blob with one eye.
             let a = atan2(p.y, p.x);
