@@ -7,6 +7,10 @@ use serde::Deserialize;
 use std::fmt;
 use std::path::Path;
 
+/// The most mixing rules a table may hold (`react.rs` keeps a rule number per particle in a
+/// byte, beside its phase-change and detonation marks).
+pub const MAX_REACTIONS: usize = 250;
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum MaterialError {
     Io { file: String, reason: String },
@@ -365,6 +369,10 @@ impl MaterialTable {
             return Err(loc.error("phase_changes", i, &name, "lower", "phase changes form a cycle".into()));
         }
         let mut products = Vec::new();
+        if let Some(r) = def.reactions.get(MAX_REACTIONS) {
+            let why = format!("at most {MAX_REACTIONS} reactions (the react stage numbers them in a byte)");
+            return Err(loc.error("reactions", MAX_REACTIONS, &r.a, "name", why));
+        }
         for (i, r) in def.reactions.iter().enumerate() {
             let a = id("reactions", i, "a", &r.a, &table)?;
             let b = id("reactions", i, "b", &r.b, &table)?;
@@ -443,6 +451,18 @@ mod tests {
         let text = GOOD.replace("(0.9, 0.9, 0.9, 0.5), radius: 2.0", "(0.9, 0.9, 0.9, 0.5), radius: NaN");
         assert_eq!(invalid(&text).0..invalid(&text).0 + 1, 4..5);
         assert_eq!((invalid(&text).1, invalid(&text).2), ("steam".into(), "radius".into()));
+    }
+
+    #[test]
+    fn more_reactions_than_the_react_stage_can_number_are_refused() {
+        let rule = "(name: \"r\", a: \"water\", b: \"steam\", a_becomes: \"steam\", b_becomes: \"water\"),\n";
+        let text = GOOD.replace(rule.trim_end(), &rule.repeat(MAX_REACTIONS + 1));
+        let (_, _, field, msg) = invalid(&text);
+        assert_eq!(field, "name");
+        assert!(msg.contains("at most 250 reactions"), "{msg}");
+        assert!(
+            MaterialTable::from_ron(&GOOD.replace(rule.trim_end(), &rule.repeat(MAX_REACTIONS)), "t").is_ok()
+        );
     }
 
     #[test]
