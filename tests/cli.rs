@@ -210,7 +210,7 @@ fn a_recorded_replay_verifies_and_a_changed_hash_is_named() {
         5,
         "a checkpoint every 60 frames:\n{text}"
     );
-    assert!(text.lines().last().unwrap().starts_with("end 300 "), "{text}");
+    assert!(text.lines().rev().nth(1).unwrap().starts_with("end 300 "), "{text}");
     assert!(
         !std::path::Path::new(&format!("{replay}.part")).exists(),
         "the .part file is renamed into place"
@@ -220,6 +220,14 @@ fn a_recorded_replay_verifies_and_a_changed_hash_is_named() {
     assert!(out.status.success(), "{}{}", stdout(&out), stderr(&out));
     assert!(stdout(&out).contains("verified 5 checkpoints over 300 frames"), "{}", stdout(&out));
     assert!(!stderr(&out).contains("ETA"), "no progress bar on a pipe: {}", stderr(&out));
+
+    // The recorded result changed (a rescue that did not happen): verify says so.
+    assert!(text.lines().last().unwrap().starts_with("result {\"outcome\":\"Playing\""), "{text}");
+    let claimed = dir.join("claimed.replay");
+    std::fs::write(&claimed, text.replace("\"rescued\":0", "\"rescued\":1")).unwrap();
+    let out = magmaflow(&["replay", claimed.to_str().unwrap(), "--headless", "--verify"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+    assert!(stdout(&out).contains("the result differs: recorded LevelResult"), "{}", stdout(&out));
 
     // The third checkpoint's hash changed: verify names it and the last good one, and says
     // this build agrees with itself at 1 thread (so the recording is what changed).

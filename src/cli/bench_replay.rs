@@ -95,7 +95,7 @@ fn replay(level: &Level, table: &MaterialTable, path: &Path) -> Result<(f64, usi
     let replay = read_replay(path).map_err(|e| e.to_string())?;
     let mut game = Game::new(level, table.clone());
     let started = Instant::now();
-    let opts = VerifyOpts { until: None, synctest: None, after_frame: &mut |_, _| {} };
+    let opts = VerifyOpts { until: None, synctest: None, after_frame: &mut |_, _| {}, result: replay.result };
     let verdict = verify(&mut game, &replay.inputs(), 0, &replay.checkpoints, replay.end, opts);
     let seconds = started.elapsed().as_secs_f64();
     if !verdict.ok() {

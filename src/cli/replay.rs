@@ -255,7 +255,8 @@ fn play(args: &ReplayArgs, loaded: Loaded) -> ExitCode {
     } else {
         (&[][..], None)
     };
-    let opts = VerifyOpts { until: args.until, synctest: args.synctest, after_frame: &mut after };
+    let result = if end.is_some() { loaded.replay.result } else { None };
+    let opts = VerifyOpts { until: args.until, synctest: args.synctest, after_frame: &mut after, result };
     let verdict = verify(&mut game, &inputs, start, checkpoints, end, opts);
     bar.finish_and_clear();
     let write_errors = [
@@ -295,6 +296,9 @@ fn report(
         println!("{}: sync test failed: the re-run {s}", loaded.file);
         return false;
     }
+    if let Some((recorded, got)) = &verdict.result_mismatch {
+        println!("{}: the result differs: recorded {recorded:?}, got {got:?}", loaded.file);
+    }
     let Some(m) = &verdict.mismatch else {
         let what = if args.verify && loaded.forced.is_empty() {
             format!("verified {} checkpoints", verdict.checkpoints_checked)
@@ -308,7 +312,7 @@ fn report(
             verdict.frames,
             game.state_hash()
         );
-        return true;
+        return verdict.result_mismatch.is_none();
     };
     println!(
         "{}: checkpoint at frame {} differs: {:016x}, recorded {:016x}; the last good checkpoint is frame {}",

@@ -80,8 +80,8 @@ pub struct Finished {
     pub outcome: Outcome,
 }
 
-/// The result as `--stats-json` reports it.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+/// The result as `--stats-json` reports it and a replay records it.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LevelResult {
     pub outcome: Outcome,
     pub survivors: u32,

@@ -183,7 +183,13 @@ fn run_case_checked(
     let inputs = loaded.replay.inputs();
     let mut failures = Vec::new();
     let mut after = checks_at(&expect.checks, &mut failures);
-    let opts = VerifyOpts { until: None, synctest: Some(expect.synctest), after_frame: &mut after };
+    let recorded = loaded.replay.result;
+    let opts = VerifyOpts {
+        until: None,
+        synctest: Some(expect.synctest),
+        after_frame: &mut after,
+        result: recorded,
+    };
     let verdict = verify(&mut game, &inputs, 0, &loaded.replay.checkpoints, loaded.replay.end, opts);
     drop(after);
     let stats = stats_value(&mut game);
@@ -196,6 +202,9 @@ fn run_case_checked(
     }
     if let Some(s) = &verdict.sync {
         failures.push(format!("sync test: the re-run {s}"));
+    }
+    if let Some((recorded, got)) = &verdict.result_mismatch {
+        failures.push(format!("the result differs: recorded {recorded:?}, got {got:?}"));
     }
     *result = CaseResult {
         frames: verdict.frames,
@@ -261,6 +270,7 @@ pub fn rehash_case(path: &Path, materials: &MaterialTable) -> Result<String, Rep
         runs: loaded.replay.runs.clone(),
         checkpoints,
         end: Some((inputs.len() as u64, game.state_hash())),
+        result: game.view().result,
     };
     let changed = replay != loaded.replay;
     write_atomically(path, replay.to_text().as_bytes())

@@ -15,6 +15,7 @@
 //! r 60 127 0 0 0 0                     from frame 60 on, full right stick
 //! h 860e33962d940bf7
 //! end 600 c2c6d1f06a1d26e7             frames in all and the final state hash
+//! result {"outcome":"Completed",…}     the level's result (format-2 levels), as JSON
 //! ```
 //!
 //! A frame is one `Game::step` call (paused frames included). A run is written when the input
@@ -24,6 +25,7 @@
 use std::fmt::Write as _;
 
 use super::error::ReplayError;
+use crate::game::LevelResult;
 use crate::input::InputFrame;
 
 pub const FORMAT_VERSION: u32 = 1;
@@ -50,7 +52,7 @@ pub struct Header {
 }
 
 /// A whole replay: header, input runs, checkpoint hashes and (if it was finished) the end.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Replay {
     pub header: Header,
     /// (frame, frames it repeats), in order.
@@ -59,6 +61,8 @@ pub struct Replay {
     pub checkpoints: Vec<(u64, u64)>,
     /// Frames in all and the final hash; `None` for a recording cut short.
     pub end: Option<(u64, u64)>,
+    /// The level's result at the end (none on a sandbox level, or a recording cut short).
+    pub result: Option<LevelResult>,
 }
 
 impl Replay {
@@ -90,6 +94,9 @@ impl Replay {
         if let Some((t, h)) = self.end {
             let _ = writeln!(s, "end {t} {h:016x}");
         }
+        if let Some(r) = &self.result {
+            s += &result_line(r);
+        }
         s
     }
 
@@ -97,13 +104,26 @@ impl Replay {
     pub fn parse(text: &str, file: &str) -> Result<Replay, ReplayError> {
         let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
         let header = parse_header(&mut lines, file)?;
-        let mut replay = Replay { header, runs: Vec::new(), checkpoints: Vec::new(), end: None };
+        let mut replay =
+            Replay { header, runs: Vec::new(), checkpoints: Vec::new(), end: None, result: None };
         // Run starts (frame, input), then the counts once the next start or the end is known.
         let mut starts: Vec<(u64, InputFrame)> = Vec::new();
         for (n, line) in lines {
             let err = |reason: String| ReplayError::new(file, n, reason);
+            if replay.result.is_some() {
+                return Err(err("a line after `result`".into()));
+            }
+            if let Some(json) = line.strip_prefix("result ") {
+                if replay.end.is_none() {
+                    return Err(err("`result` before `end`".into()));
+                }
+                let r =
+                    serde_json::from_str(json).map_err(|e| err(format!("the result does not read: {e}")))?;
+                replay.result = Some(r);
+                continue;
+            }
             if replay.end.is_some() {
-                return Err(err("a line after `end`".into()));
+                return Err(err("a line after `end` other than `result`".into()));
             }
             let mut words = line.split_ascii_whitespace();
             let checked = replay.checkpoints.len() as u64 * CHECKPOINT_FRAMES;
@@ -182,6 +202,10 @@ pub(crate) fn header_text(h: &Header) -> String {
 
 pub(crate) fn run_line(f: &InputFrame, from: u64) -> String {
     format!("r {from} {} {} {} {} {}\n", f.move_x, f.move_y, f.aim_x, f.aim_y, f.buttons)
+}
+
+pub(crate) fn result_line(r: &LevelResult) -> String {
+    format!("result {}\n", serde_json::to_string(r).unwrap_or_default())
 }
 
 pub(crate) fn checkpoint_line(hash: u64) -> String {
@@ -319,6 +343,7 @@ mod tests {
             runs: vec![(InputFrame::NEUTRAL, 100), (fire, 30)],
             checkpoints: vec![(60, 1), (120, u64::MAX)],
             end: Some((130, 42)),
+            result: None,
         };
         let text = replay.to_text();
         assert!(text.ends_with("r 0 0 0 0 0 0\nh 0000000000000001\nr 100 -127 0 0 5 9\nh ffffffffffffffff\nend 130 000000000000002a\n"), "{text}");
@@ -332,6 +357,7 @@ mod tests {
             runs: vec![(InputFrame::NEUTRAL, 60)],
             checkpoints: vec![(60, 1)],
             end: Some((60, 1)),
+            result: None,
         }
         .to_text();
         let run = "r 0 0 0 0 0 0\n";
@@ -351,7 +377,8 @@ mod tests {
                 good.replace("level_hash 0000000000001234", "level_hash 12zz"),
                 "t:5: \"12zz\" is not a 16-digit hex hash",
             ),
-            (good.clone() + "r 1 0 0 0 0 0\n", "t:12: a line after `end`"),
+            (good.clone() + "r 1 0 0 0 0 0\n", "t:12: a line after `end` other than `result`"),
+            (good.clone() + "result {\"outcome\": 3}\n", "t:12: the result does not read"),
             (good.replace(run, &format!("{run}r {} 0 0 0 0 0\n", MAX_FRAMES + 1)), "t:10: more than"),
         ];
         for (text, want) in cases {
@@ -367,6 +394,7 @@ mod tests {
             runs: vec![(InputFrame::NEUTRAL, 120)],
             checkpoints: vec![(60, 1), (120, 2)],
             end: None,
+            result: None,
         }
         .to_text();
         let cut: String = text.lines().take(10).map(|l| format!("{l}\n")).collect();

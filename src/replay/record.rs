@@ -81,9 +81,13 @@ impl Recorder {
         Ok(())
     }
 
-    /// Writes the end (frames and final hash), syncs and renames the file into place.
+    /// Writes the end (frames, final hash and the level's result), syncs and renames the file
+    /// into place.
     pub fn finish(mut self, game: &mut Game) -> io::Result<PathBuf> {
         writeln!(self.out, "end {} {:016x}", self.frames, game.state_hash())?;
+        if let Some(r) = game.view().result {
+            self.out.write_all(super::format::result_line(&r).as_bytes())?;
+        }
         self.out.flush()?;
         self.out.get_ref().sync_all()?;
         std::fs::rename(&self.part, &self.path)?;

@@ -5,7 +5,7 @@
 
 use std::collections::VecDeque;
 
-use crate::game::{Game, GameState, StateDiff};
+use crate::game::{Game, GameState, LevelResult, StateDiff};
 use crate::input::InputFrame;
 
 /// What `verify` is asked to do beside playing.
@@ -16,6 +16,8 @@ pub struct VerifyOpts<'a> {
     pub synctest: Option<u32>,
     /// Called after each frame with the frames played (traces, frames, progress, checks).
     pub after_frame: &'a mut dyn FnMut(u64, &mut Game),
+    /// The level's result the recording ended with, checked at its end.
+    pub result: Option<LevelResult>,
 }
 
 /// A checkpoint whose hash differs from the recording's.
@@ -52,13 +54,15 @@ pub struct Verdict {
     pub mismatch: Option<Mismatch>,
     /// The state the sync test's re-run disagreed with.
     pub sync: Option<Located>,
+    /// The result at the end when it differs from the recorded one: (recorded, got).
+    pub result_mismatch: Option<(LevelResult, Option<LevelResult>)>,
     /// The snapshot at the last good checkpoint (for the locator), frame and state.
     pub last_good_state: Option<(u64, GameState)>,
 }
 
 impl Verdict {
     pub fn ok(&self) -> bool {
-        self.mismatch.is_none() && self.sync.is_none()
+        self.mismatch.is_none() && self.sync.is_none() && self.result_mismatch.is_none()
     }
 }
 
@@ -76,8 +80,14 @@ pub fn verify(
         checkpoints.iter().copied().chain(end).filter(|(f, _)| *f > start && *f <= stop).collect();
     expected.dedup_by_key(|(f, _)| *f);
     let mut expected = expected.into_iter().peekable();
-    let mut verdict =
-        Verdict { frames: start, checkpoints_checked: 0, mismatch: None, sync: None, last_good_state: None };
+    let mut verdict = Verdict {
+        frames: start,
+        checkpoints_checked: 0,
+        mismatch: None,
+        sync: None,
+        result_mismatch: None,
+        last_good_state: None,
+    };
     let mut sync = opts.synctest.filter(|n| *n > 0).map(|n| SyncTest::new(n as usize, game));
     let mut last_good = (start, game.state());
     for frame in start..stop {
@@ -106,6 +116,12 @@ pub fn verify(
             verdict.checkpoints_checked += 1;
             last_good = (at, game.state());
         }
+    }
+    let at_end = end.is_some_and(|(f, _)| f == verdict.frames);
+    if let Some(recorded) = opts.result.filter(|_| at_end)
+        && game.view().result != Some(recorded)
+    {
+        verdict.result_mismatch = Some((recorded, game.view().result));
     }
     verdict
 }
