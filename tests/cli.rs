@@ -218,7 +218,7 @@ fn a_recorded_replay_verifies_and_a_changed_hash_is_named() {
 
     let out = magmaflow(&["replay", &replay, "--headless", "--verify"]);
     assert!(out.status.success(), "{}{}", stdout(&out), stderr(&out));
-    assert!(stdout(&out).contains("verified 5 checkpoints over 300 frames"), "{}", stdout(&out));
+    assert!(stdout(&out).contains("verified 6 checkpoints over 300 frames"), "{}", stdout(&out));
     assert!(!stderr(&out).contains("ETA"), "no progress bar on a pipe: {}", stderr(&out));
 
     // The recorded result changed (a rescue that did not happen): verify says so.
@@ -298,7 +298,7 @@ fn a_snapshot_resumes_a_replay_and_the_sync_test_and_trace_run() {
     let out =
         magmaflow(&["replay", &replay, "--headless", "--verify", "--from-snapshot", &snap, "--stats-json"]);
     assert!(out.status.success(), "{}{}", stdout(&out), stderr(&out));
-    assert!(stdout(&out).contains("verified 3 checkpoints over 300 frames"), "{}", stdout(&out));
+    assert!(stdout(&out).contains("verified 4 checkpoints over 300 frames"), "{}", stdout(&out));
 
     let trace = dir.join("trace.jsonl").display().to_string();
     let out = magmaflow(&[

@@ -104,7 +104,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
 
     #[test]
     fn a_mutated_snapshot_is_refused_or_restores_and_steps(flips in proptest::collection::vec((any::<usize>(), 0u8..8), 1..4), cut in any::<bool>()) {
@@ -124,21 +124,26 @@ proptest! {
     }
 }
 
-/// A small game a few ticks in, and its snapshot's bytes (made once).
+/// A small format-2 game a few ticks in (a survivor, a gem, a checkpoint, an exit and missiles
+/// in flight), and its snapshot's bytes (made once).
 fn snapshot_bytes() -> (Game, &'static Vec<u8>) {
     static BYTES: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
-    let text = r#"(version: 1, name: "small", size: (96, 64), base: Solid,
+    let text = r#"(version: 2, name: "small", size: (96, 64), base: Solid,
         walls: [Carve(points: [(4, 4), (92, 4), (92, 60), (4, 60)])], ship_start: (20, 20),
         pools: [(material: "water", shape: Rect(min: (40, 40), max: (90, 58)), spacing: 4.0),
                 (material: "magma", shape: Rect(min: (6, 48), max: (30, 58)), spacing: 4.0)],
-        emitters: [(material: "water", pos: (70, 10), velocity: (0, 30), rate: 30.0)])"#;
+        emitters: [(material: "water", pos: (70, 10), velocity: (0, 30), rate: 30.0)],
+        entities: [Survivor(pos: (60, 56)), Gem(pos: (86, 48)), Checkpoint(pos: (20, 44)),
+                   Exit(pos: (10, 10))])"#;
     let level = magmaflow::level::Level::parse(text, "small.ron", &common::material_names()).unwrap();
     let game = Game::new(&level, common::materials());
     let bytes = BYTES.get_or_init(|| {
         let mut g = Game::new(&level, common::materials());
-        for _ in 0..20 {
-            g.step(InputFrame::NEUTRAL);
+        let fire = InputFrame { aim_x: 127, buttons: magmaflow::input::button::FIRE, ..InputFrame::NEUTRAL };
+        for t in 0..20 {
+            g.step(if t >= 18 { fire } else { InputFrame::NEUTRAL });
         }
+        assert!(!g.view().missiles.is_empty(), "the snapshot should hold missiles in flight");
         Snapshot { level_hash: 0, materials_hash: 0, frame: 20, state: g.state() }.to_bytes()
     });
     (game, bytes)

@@ -278,7 +278,7 @@ impl ApplicationHandler for App {
             WindowEvent::KeyboardInput { event, .. } => {
                 if let PhysicalKey::Code(code) = event.physical_key {
                     if let Some(player) = self.player.as_mut() {
-                        if event.state == ElementState::Pressed {
+                        if event.state == ElementState::Pressed && !event.repeat {
                             playback::key(player, &mut self.game, code);
                         }
                         return;

@@ -41,7 +41,7 @@ fn result_message(result: Option<&LevelResult>) -> String {
             format!("LEVEL COMPLETE  RESCUED {}  LOST {}  SCORE {}", r.rescued, r.lost, r.score)
         }
         Outcome::Failed => format!("LEVEL FAILED  {} SURVIVORS LOST", r.lost),
-        Outcome::Playing if r.rescued + r.lost >= r.survivors => "THE EXIT IS OPEN".to_string(),
+        Outcome::Playing if r.rescued.saturating_add(r.lost) >= r.survivors => "THE EXIT IS OPEN".to_string(),
         Outcome::Playing => String::new(),
     }
 }

@@ -9,6 +9,7 @@ use std::time::Instant;
 use magmaflow::game::{Game, TICK_HZ};
 use magmaflow::input::InputFrame;
 use magmaflow::level::Level;
+use magmaflow::replay::format::MAX_FRAMES;
 use magmaflow::replay::{Recorder, Trace, header_for, parse_script};
 use magmaflow::sim::MaterialTable;
 
@@ -42,6 +43,10 @@ pub fn run(level: &Level, table: MaterialTable, opts: HeadlessOpts) -> ExitCode 
         None => Vec::new(),
     };
     let ticks = opts.ticks.unwrap_or(if opts.inputs.is_some() { frames.len() as u64 } else { DEFAULT_TICKS });
+    if ticks > MAX_FRAMES {
+        eprintln!("magmaflow play: --ticks {ticks} is more than {MAX_FRAMES} (ten hours)");
+        return ExitCode::from(2);
+    }
     frames.resize(ticks as usize, InputFrame::NEUTRAL);
 
     let mut game = Game::new(level, table.clone());

@@ -8,6 +8,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use magmaflow::game::Game;
 use magmaflow::replay::corpus::{self, CaseResult};
+use magmaflow::replay::record::materials_hash;
 use magmaflow::replay::snapshot::write_atomically;
 use magmaflow::replay::{Loaded, Snapshot, Trace, VerifyOpts, dump_text, locate, open, verify};
 use magmaflow::sim::MaterialTable;
@@ -77,7 +78,7 @@ pub fn run(args: ReplayArgs, materials: MaterialTable) -> ExitCode {
     if args.rehash {
         return rehash(&args.path, &materials);
     }
-    if args.path.is_dir() {
+    if args.path.is_dir() || args.junit.is_some() {
         return run_corpus(&args, &materials);
     }
     match open(&args.path, &materials, args.level.as_deref(), args.force) {
@@ -243,7 +244,7 @@ fn play(args: &ReplayArgs, loaded: Loaded) -> ExitCode {
         {
             let snap = Snapshot {
                 level_hash: loaded.level.content_hash,
-                materials_hash: loaded.replay.header.materials_hash,
+                materials_hash: materials_hash(&loaded.materials),
                 frame,
                 state: game.state(),
             };
@@ -259,6 +260,16 @@ fn play(args: &ReplayArgs, loaded: Loaded) -> ExitCode {
     let opts = VerifyOpts { until: args.until, synctest: args.synctest, after_frame: &mut after, result };
     let verdict = verify(&mut game, &inputs, start, checkpoints, end, opts);
     bar.finish_and_clear();
+    if let Some((at, path)) = &snapshot_at
+        && snapshot_error.is_none()
+        && !(start < *at && *at <= verdict.frames)
+    {
+        snapshot_error = Some(format!(
+            "--snapshot-at {at}: frame {at} was not played (frames {start} to {})",
+            verdict.frames
+        ));
+        let _ = path;
+    }
     let write_errors = [
         snapshot_error,
         trace.map(Trace::finish).and_then(|r| r.err()).map(|e| format!("trace: {e}")),
@@ -319,13 +330,18 @@ fn report(
         loaded.file, m.frame, m.got, m.recorded, m.last_good
     );
     if let Some((frame, state)) = &verdict.last_good_state {
-        match locate_against_one_thread(loaded, state, inputs, (*frame, m.frame)) {
+        match locate_against_other_threads(loaded, state, inputs, (*frame, m.frame)) {
             Some(l) => {
-                println!("  this build at {} threads and at 1 thread: {l}", rayon::current_num_threads())
+                println!(
+                    "  this build at {} threads and at {}: {l}",
+                    rayon::current_num_threads(),
+                    other_threads()
+                )
             }
             None => println!(
-                "  this build gives the same states at {} threads and at 1 thread from frame {frame} to {}: the recording comes from another build, level or settings (`replay --rehash` re-records on purpose)",
+                "  this build gives the same states at {} threads and at {} from frame {frame} to {}: the recording comes from another build, level or settings (`replay --rehash` re-records on purpose)",
                 rayon::current_num_threads(),
+                other_threads(),
                 m.frame
             ),
         }
@@ -333,13 +349,20 @@ fn report(
     false
 }
 
-fn locate_against_one_thread(
+/// The thread count the locator compares this build's with.
+fn other_threads() -> &'static str {
+    if rayon::current_num_threads() == 1 { "2 threads" } else { "1 thread" }
+}
+
+fn locate_against_other_threads(
     loaded: &Loaded,
     state: &magmaflow::game::GameState,
     inputs: &[magmaflow::input::InputFrame],
     span: (u64, u64),
 ) -> Option<magmaflow::replay::Located> {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().ok()?;
+    // Against one thread, or two when this build itself runs on one.
+    let other = if rayon::current_num_threads() == 1 { 2 } else { 1 };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(other).build().ok()?;
     let mut a = Game::new(&loaded.level, loaded.materials.clone());
     let mut b = Game::new(&loaded.level, loaded.materials.clone());
     a.restore(state).ok()?;

@@ -62,7 +62,7 @@ impl Goal {
 
     /// Rescued or lost: nobody left waiting.
     pub fn all_accounted_for(&self) -> bool {
-        self.rescued + self.lost >= self.survivors
+        self.rescued.saturating_add(self.lost) >= self.survivors
     }
 }
 
@@ -174,10 +174,10 @@ fn tally(
         if goal.outcome != Outcome::Playing {
             continue;
         }
-        goal.rescued += r;
-        goal.lost += l;
-        goal.ships_lost += d;
-        goal.gems += g;
+        goal.rescued = goal.rescued.saturating_add(r);
+        goal.lost = goal.lost.saturating_add(l);
+        goal.ships_lost = goal.ships_lost.saturating_add(d);
+        goal.gems = goal.gems.saturating_add(g);
         if goal.lost > MAX_LOST {
             goal.outcome = Outcome::Failed;
             goal.finished_at = Some(tick.0 + 1);

@@ -1,8 +1,8 @@
 //! Missiles: fire launches one along the aim (or the nose) every `FIRE_INTERVAL` ticks while
 //! held; each costs the ship a little heat. A missile is an entity with its own interactors: it
 //! explodes on touching a wall (the distance field, checked in steps shorter than its radius so
-//! it cannot pass through a 1-px wall), a solid particle or another entity (its interactors),
-//! or at the end of its life. The blast pushes and heats the particles around it through the
+//! it cannot pass through a 1-px wall), a solid particle or a survivor (its interactors), or at
+//! the end of its life; it flies past gems, checkpoints and exits. The blast pushes and heats the particles around it through the
 //! particle world's blast and laser hooks (so it detonates explosives), and kills survivors it
 //! touched. Magma slows missiles; water does not.
 
@@ -16,7 +16,7 @@ use super::particles::Particles;
 use super::resources::{IdAllocator, StableId, TICK_DT, TickInput};
 use super::rules::ShipHeat;
 use super::schedule::TickSet;
-use super::ship::{Body, SHIP_RADIUS, Ship};
+use super::ship::{Body, MAX_SPEED, SHIP_RADIUS, Ship};
 use super::state::{StateComponent, StateRegistry};
 use crate::input::button;
 use crate::sim::{MaterialId, Phase};
@@ -57,6 +57,13 @@ impl StateComponent for Launcher {
     const NAME: &'static str = "Launcher";
 }
 
+/// A ship launched a missile.
+#[derive(Message, Clone, Copy, Debug, PartialEq)]
+pub struct Launched {
+    pub missile: StableId,
+    pub by: StableId,
+}
+
 /// A missile went off at `at` (`by` the ship that fired it).
 #[derive(Message, Clone, Copy, Debug, PartialEq)]
 pub struct Exploded {
@@ -77,6 +84,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule) {
     registry.register::<Missile>();
     registry.register::<Launcher>();
     MessageRegistry::register_message::<Exploded>(world);
+    MessageRegistry::register_message::<Launched>(world);
     let media = {
         let table = world.resource::<Particles>().0.table();
         let solid = table.iter().filter(|(_, m)| m.phase == Phase::Solid).map(|(id, _)| id).collect();
@@ -107,6 +115,7 @@ fn launch(
     mut ids: ResMut<IdAllocator>,
     mut particles: ResMut<Particles>,
     mut ships: Query<(&StableId, &Ship, &Body, &mut Launcher, &mut ShipHeat)>,
+    mut launched: MessageWriter<Launched>,
 ) {
     let mut list: Vec<_> = ships.iter_mut().collect();
     list.sort_by_key(|(id, ..)| **id);
@@ -120,8 +129,10 @@ fn launch(
         let pos = body.pos + dir * (SHIP_RADIUS + 2.0 * MISSILE_RADIUS);
         let ring = Interactors::ring(&mut particles.0, pos, 0.0, 0, MISSILE_RADIUS);
         heat.gauge += FIRE_HEAT;
+        let missile = ids.allocate();
+        launched.write(Launched { missile, by: *id });
         commands.spawn((
-            ids.allocate(),
+            missile,
             EntityKind::Missile,
             Missile { owner: *id, age: 0 },
             Body { pos, prev_pos: pos, vel: body.vel + dir * MISSILE_SPEED },
@@ -135,8 +146,11 @@ fn launch(
 fn fly(particles: Res<Particles>, mut missiles: Query<(&mut Missile, &mut Body)>) {
     let field = particles.0.field();
     for (mut missile, mut body) in &mut missiles {
-        missile.age += 1;
+        missile.age = missile.age.saturating_add(1);
         body.prev_pos = body.pos;
+        // A missile never flies faster than it was launched (blasts and a read-back state
+        // cannot make it tunnel or stall the steps).
+        body.vel = body.vel.clamp_length_max(MISSILE_SPEED + MAX_SPEED);
         let travel = body.vel * TICK_DT;
         let steps = (travel.length() / MISSILE_RADIUS).ceil().max(1.0) as u32;
         for _ in 0..steps {
@@ -160,8 +174,13 @@ fn hit(
     mut exploded: MessageWriter<Exploded>,
 ) {
     let touched: Vec<Touched> = touched.read().filter(|t| t.kind == EntityKind::Missile).copied().collect();
-    let hits: Vec<(StableId, StableId)> =
-        hits.read().filter_map(|h| h.with(EntityKind::Missile)).map(|(m, other, _)| (m, other)).collect();
+    // Missiles burst on what they can harm (survivors, for now), and fly past items.
+    let hits: Vec<(StableId, StableId)> = hits
+        .read()
+        .filter_map(|h| h.with(EntityKind::Missile))
+        .filter(|(_, _, kind)| *kind == EntityKind::Survivor)
+        .map(|(m, other, _)| (m, other))
+        .collect();
     let field = particles.0.field();
     let mut list: Vec<_> = missiles.iter_mut().collect();
     list.sort_by_key(|(id, ..)| **id);

@@ -24,7 +24,7 @@ pub use goal::{Exit, Finished, Goal, LevelResult, MAX_LOST, Outcome};
 pub use hash::{StateHasher, canonical_bits};
 pub use interactors::{EntityHit, Heated, Interactors, Touched};
 pub use items::{Checkpoint, CheckpointReached, Gem, GemCollected};
-pub use missiles::{Exploded, Launcher, MISSILE_SPEED, Missile};
+pub use missiles::{Exploded, Launched, Launcher, MISSILE_SPEED, Missile};
 pub use particles::{Emitter, Particles};
 pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInput};
 pub use rules::ShipHeat;
@@ -182,7 +182,7 @@ impl Game {
     pub fn restore(&mut self, state: &Snapshot) -> Result<(), String> {
         self.world.resource_mut::<Particles>().0.restore(state.sim.clone()).map_err(|e| e.to_string())?;
         let registry = self.world.resource::<StateRegistry>().clone();
-        registry.load(&mut self.world, &state.columns)?;
+        registry.load(&mut self.world, &state.columns, state.last_id)?;
         self.world.resource_mut::<TickCount>().0 = state.tick;
         *self.world.resource_mut::<IdAllocator>() = IdAllocator::starting_after(state.last_id);
         self.paused = state.paused;

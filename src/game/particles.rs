@@ -106,7 +106,7 @@ pub fn run_emitters(
             // of one tick are staggered along the flow by where they would have been emitted.
             let across = (e.emitted as f32 * 0.618_034).fract() - 0.5;
             let back = speed.max(NOZZLE_SPEED_MIN) * TICK_DT * (i as f32 / count);
-            e.emitted += 1;
+            e.emitted = e.emitted.wrapping_add(1);
             let pos = e.pos + along.perp() * (across * width) - along * back;
             if let Err(SpawnError::Full { .. }) = particles.0.spawn(e.material, pos, e.vel) {
                 // Refusals are counted by the world; stop trying for this tick.

@@ -1,7 +1,7 @@
 //! Rules set: the ship's heat gauge, its health: magma and hot steam heat it through its
 //! interactors, water and ice cool it, and it sheds heat slowly. Held at full for 1.5 s (not
-//! cooled below full in time, by water say) the ship explodes and a new one starts at the
-//! level's start.
+//! cooled below full in time, by water say) the ship explodes and a new one starts at its
+//! spawn point (the level's start, or the last checkpoint reached).
 
 use bevy_ecs::prelude::*;
 
@@ -52,7 +52,7 @@ pub fn ship_heat(
     for (id, mut heat) in &mut ships {
         let gain: f32 = received.iter().filter(|m| m.owner == *id).map(|m| m.heat).sum();
         heat.gauge = (heat.gauge + gain * HEAT_TO_GAUGE - GAUGE_COOLING * TICK_DT).clamp(0.0, GAUGE_MAX);
-        heat.overheated = if heat.gauge >= 1.0 { heat.overheated + 1 } else { 0 };
+        heat.overheated = if heat.gauge >= 1.0 { heat.overheated.saturating_add(1) } else { 0 };
     }
 }
 
@@ -65,7 +65,7 @@ pub(super) fn overheat(
     list.sort_by_key(|(id, ..)| **id);
     for (id, mut ship, mut heat, mut body, spawn) in list {
         destroyed.write(ShipDestroyed { ship: *id, at: body.pos });
-        ship.destroyed += 1;
+        ship.destroyed = ship.destroyed.saturating_add(1);
         *heat = ShipHeat::default();
         *body = Body { pos: spawn.0, prev_pos: spawn.0, vel: Vec2::ZERO };
     }

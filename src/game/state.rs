@@ -70,11 +70,18 @@ impl StateRegistry {
         self.columns.iter().map(|c| (c.nonfinite)(world)).sum()
     }
 
-    /// Replaces every entity that has a `StableId` with those of `columns`.
-    pub fn load(&self, world: &mut World, columns: &[ColumnSnapshot]) -> Result<(), String> {
+    /// Replaces every entity that has a `StableId` with those of `columns` (ids up to
+    /// `last_id`, columns all registered: checked before anything is replaced).
+    pub fn load(&self, world: &mut World, columns: &[ColumnSnapshot], last_id: u32) -> Result<(), String> {
+        for col in columns {
+            self.column(&col.name)?;
+        }
         let mut ids: Vec<u32> = columns.iter().flat_map(|c| c.rows.iter().map(|(id, _)| id.0)).collect();
         ids.sort_unstable();
         ids.dedup();
+        if let Some(id) = ids.iter().find(|&&id| id == 0 || id > last_id) {
+            return Err(format!("entity {id} is outside the ids handed out (1..={last_id})"));
+        }
         let old: Vec<Entity> = world.query_filtered::<Entity, With<StableId>>().iter(world).collect();
         for e in old {
             world.despawn(e);

@@ -1,5 +1,6 @@
-//! A plain view of the game for rendering, sound and the HUD: where the survivors waiting and
-//! the exits are, and the level's result so far. Read once a tick; never the game's internals.
+//! A plain view of the game for rendering, sound and the HUD: where the waiting survivors, the
+//! exits, the missiles, the gems and the checkpoints are, the level's result so far, and what
+//! happened this tick. Read once a tick; never the game's internals.
 
 use bevy_ecs::prelude::*;
 use glam::Vec2;
@@ -7,7 +8,7 @@ use glam::Vec2;
 use super::Game;
 use super::goal::{Exit, Finished, Goal, LevelResult, Outcome};
 use super::items::{Checkpoint, Gem};
-use super::missiles::{Exploded, Missile};
+use super::missiles::{Exploded, Launched, Missile};
 use super::resources::StableId;
 use super::schedule::TickSet;
 use super::ship::Body;
@@ -58,13 +59,13 @@ fn report(
     mut destroyed: MessageReader<ShipDestroyed>,
     mut finished: MessageReader<Finished>,
     mut exploded: MessageReader<Exploded>,
-    launched: Query<&Missile, Added<Missile>>,
+    mut launched: MessageReader<Launched>,
 ) {
     *out = TickReport {
         rescued: rescued.read().count() as u32,
         lost: lost.read().count() as u32,
         ships_destroyed: destroyed.read().count() as u32,
-        missiles_launched: launched.iter().count() as u32,
+        missiles_launched: launched.read().count() as u32,
         missiles_exploded: exploded.read().count() as u32,
         finished: finished.read().last().map(|f| f.outcome),
     };

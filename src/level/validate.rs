@@ -137,7 +137,7 @@ pub fn check_ship_start(level: &LevelFile, walls: &crate::field::WallMap, proble
     }
 }
 
-/// Survivors and exits stand in open space.
+/// Every entity stands in open space.
 pub fn check_entities_in_open_space(
     level: &LevelFile,
     walls: &crate::field::WallMap,

@@ -194,6 +194,14 @@ fn run_case_checked(
     drop(after);
     let stats = stats_value(&mut game);
     failures.extend(expect.checks.iter().filter(|c| c.at.is_none()).filter_map(|c| c.failure(&stats)));
+    for c in expect.checks.iter().filter(|c| c.at.is_some_and(|t| t == 0 || t > verdict.frames)) {
+        failures.push(format!(
+            "{} at frame {} was never checked ({} frames played)",
+            c.stat,
+            c.at.unwrap_or(0),
+            verdict.frames
+        ));
+    }
     if let Some(m) = &verdict.mismatch {
         failures.push(format!(
             "hash at frame {} is {:016x}, recorded {:016x} (last good: frame {})",

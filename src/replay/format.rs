@@ -55,7 +55,7 @@ pub struct Header {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Replay {
     pub header: Header,
-    /// (frame, frames it repeats), in order.
+    /// (input, frames it is held), in order.
     pub runs: Vec<(InputFrame, u64)>,
     /// (frame count, state hash after it), ascending.
     pub checkpoints: Vec<(u64, u64)>,
@@ -138,7 +138,7 @@ impl Replay {
                             after.max(checked)
                         )));
                     }
-                    if from > MAX_FRAMES {
+                    if from >= MAX_FRAMES {
                         return Err(err(format!("more than {MAX_FRAMES} frames (ten hours)")));
                     }
                     starts.push((from, frame));
@@ -148,6 +148,9 @@ impl Replay {
                         .next()
                         .ok_or_else(|| err("missing the hash".into()))
                         .and_then(|w| parse_hex(w).map_err(err))?;
+                    if checked + CHECKPOINT_FRAMES > MAX_FRAMES {
+                        return Err(err(format!("more than {MAX_FRAMES} frames (ten hours)")));
+                    }
                     match starts.last() {
                         None => return Err(err("a checkpoint before the first run".into())),
                         Some((f, _)) if *f >= checked + CHECKPOINT_FRAMES => {
@@ -163,7 +166,7 @@ impl Replay {
                 Some("end") => {
                     let (t, h) = parse_hash_pair(&mut words).map_err(err)?;
                     let least = starts.last().map_or(0, |(f, _)| f + 1).max(checked);
-                    if t < least || t >= checked + CHECKPOINT_FRAMES {
+                    if t < least || t >= checked + CHECKPOINT_FRAMES || (t > 0 && starts.is_empty()) {
                         return Err(err(format!(
                             "`end` at frame {t} does not fit the runs and checkpoints (frame {least} on)"
                         )));

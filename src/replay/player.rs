@@ -12,6 +12,9 @@ use crate::input::InputFrame;
 pub const SPEEDS: [f32; 6] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0];
 /// Frames between the snapshots a seek starts from.
 pub const SNAPSHOT_FRAMES: u64 = 600;
+/// Snapshots kept for seeking at most; past it every second one is dropped, so a long replay
+/// seeks from fewer, farther apart.
+const MAX_SNAPSHOTS: usize = 64;
 /// Frames one `advance` runs at most (after a stall the replay slows instead of freezing).
 const MAX_FRAMES_PER_ADVANCE: u32 = 40;
 
@@ -70,8 +73,12 @@ impl Player {
         let Some(input) = self.inputs.get(self.frame as usize) else { return false };
         game.step(*input);
         self.frame += 1;
-        if self.frame.is_multiple_of(SNAPSHOT_FRAMES) {
-            self.snapshots.entry(self.frame).or_insert_with(|| game.state());
+        if self.frame.is_multiple_of(SNAPSHOT_FRAMES) && !self.snapshots.contains_key(&self.frame) {
+            self.snapshots.insert(self.frame, game.state());
+            if self.snapshots.len() > MAX_SNAPSHOTS {
+                let keep: Vec<u64> = self.snapshots.keys().copied().step_by(2).collect();
+                self.snapshots.retain(|f, _| keep.contains(f));
+            }
         }
         true
     }

@@ -10,7 +10,8 @@ use crate::input::InputFrame;
 
 /// What `verify` is asked to do beside playing.
 pub struct VerifyOpts<'a> {
-    /// Stop after this many frames (checkpoints past it are not checked).
+    /// Stop after this frame (counted from the replay's start; checkpoints past it are not
+    /// checked).
     pub until: Option<u64>,
     /// Roll back this many frames every frame and compare the re-run.
     pub synctest: Option<u32>,
@@ -26,7 +27,7 @@ pub struct Mismatch {
     pub frame: u64,
     pub recorded: u64,
     pub got: u64,
-    /// The last checkpoint that matched (0: the start).
+    /// The last checkpoint that matched (or the frame playing started from).
     pub last_good: u64,
 }
 
@@ -76,9 +77,9 @@ pub fn verify(
     opts: VerifyOpts,
 ) -> Verdict {
     let stop = opts.until.unwrap_or(u64::MAX).min(inputs.len() as u64);
-    let mut expected: Vec<(u64, u64)> =
+    // A checkpoint and the end can fall on one frame: both are checked.
+    let expected: Vec<(u64, u64)> =
         checkpoints.iter().copied().chain(end).filter(|(f, _)| *f > start && *f <= stop).collect();
-    expected.dedup_by_key(|(f, _)| *f);
     let mut expected = expected.into_iter().peekable();
     let mut verdict = Verdict {
         frames: start,
@@ -104,9 +105,10 @@ pub fn verify(
         (opts.after_frame)(frame + 1, game);
         // After the first mismatch the replay plays on (so outcome checks still see its end),
         // but checks no more hashes.
-        if let Some((at, recorded)) = expected.next_if(|(f, _)| *f == frame + 1)
-            && verdict.mismatch.is_none()
-        {
+        while let Some((at, recorded)) = expected.next_if(|(f, _)| *f == frame + 1) {
+            if verdict.mismatch.is_some() {
+                continue;
+            }
             let got = game.state_hash();
             if got != recorded {
                 verdict.mismatch = Some(Mismatch { frame: at, recorded, got, last_good: last_good.0 });

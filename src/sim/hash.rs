@@ -1,6 +1,7 @@
 //! State hash for replays and determinism tests (DESIGN.md "Replays"; NUMERICS "Determinism"):
 //! xxh3 over every particle array in array order, floats by `to_bits` with NaN made canonical
-//! and -0.0 folded into 0.0, then the counters. Any divergence in any array changes it.
+//! and -0.0 folded into 0.0, then the counters, the material counts, the handle table and the
+//! walls: every field of the persistent state. Any divergence in any of them changes it.
 
 use super::world::ParticleWorld;
 use glam::Vec2;
@@ -61,9 +62,18 @@ impl ParticleWorld {
         w.vecs(&p.uv);
         p.flags.iter().for_each(|&f| w.put(f as u32));
         p.handle.iter().for_each(|&h| w.put(h));
-        for c in [p.len() as u64, self.state.tick, self.state.refused, self.state.spawned] {
+        let st = &self.state;
+        let counters =
+            [p.len() as u64, st.tick, st.refused, st.spawned, st.sleepers as u64, st.thermal_dirty as u64];
+        for c in counters {
             w.put(c as u32);
             w.put((c >> 32) as u32);
+        }
+        w.put(canon(st.dt_prev));
+        st.counts.iter().for_each(|&c| w.put(c));
+        p.handles.hash_into(&mut |x| w.put(x));
+        for bits in st.walls.bits().chunks(32) {
+            w.put(bits.iter().enumerate().fold(0, |m, (i, &b)| m | ((b as u32) << i)));
         }
         self.state.events.reactions.iter().for_each(|&c| w.put(c));
         w.put(self.state.events.explosions.len() as u32);

@@ -71,6 +71,10 @@ impl SimState {
     /// pointing back at their slots, materials in the table, counts matching.
     pub fn validate(&self, table: &MaterialTable) -> Result<(), StateError> {
         let p = &self.particles;
+        if !(self.dt_prev.is_finite() && self.dt_prev > 0.0) {
+            let why = format!("the last substep's length {} is not a positive number", self.dt_prev);
+            return Err(StateError(why));
+        }
         if p.len() > MAX_STATE_PARTICLES || p.capacity() > MAX_STATE_PARTICLES {
             return Err(StateError(format!(
                 "{} particles is over the limit of {MAX_STATE_PARTICLES}",
@@ -122,6 +126,8 @@ impl SimState {
         }
         push_diff(&mut out, "counts", &self.counts, &other.counts, |c| *c);
         push_diff(&mut out, "events.reactions", &self.events.reactions, &other.events.reactions, |c| *c);
+        let blast = |e: &super::events::Explosion| (e.pos.x.to_bits(), e.pos.y.to_bits(), e.radius.to_bits());
+        push_diff(&mut out, "events.explosions", &self.events.explosions, &other.events.explosions, blast);
         let counters = |s: &SimState| {
             [
                 s.tick,
@@ -211,6 +217,10 @@ impl ParticleWorld {
     /// restored state gives exactly the hashes of the run it was taken from.
     pub fn restore(&mut self, mut state: SimState) -> Result<(), StateError> {
         state.validate(&self.table)?;
+        if state.particles.capacity() != self.state.particles.capacity() {
+            let (got, want) = (state.particles.capacity(), self.state.particles.capacity());
+            return Err(StateError(format!("a capacity of {got} particles, this world's is {want}")));
+        }
         if (state.walls.width(), state.walls.height())
             != (self.state.walls.width(), self.state.walls.height())
         {
@@ -255,6 +265,10 @@ mod packed_walls {
 
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Arc<WallMap>, D::Error> {
         let p = Packed::deserialize(d)?;
+        if p.width > crate::field::MAX_SIDE || p.height > crate::field::MAX_SIDE {
+            let why = format!("walls of {}x{} are over the largest map", p.width, p.height);
+            return Err(serde::de::Error::custom(why));
+        }
         let n = p.width as usize * p.height as usize;
         if p.bits.len() != n.div_ceil(8) {
             return Err(serde::de::Error::custom(format!(

@@ -116,6 +116,16 @@ impl Handles {
         });
     }
 
+    /// Feeds the slot table (every entry's slot and generation, then the free list's head) to
+    /// `put` (the state hash).
+    pub(crate) fn hash_into(&self, put: &mut impl FnMut(u32)) {
+        self.entries.iter().for_each(|e| {
+            put(e.slot);
+            put(e.generation);
+        });
+        put(self.free_head);
+    }
+
     pub(crate) fn handle_of_index(&self, index: u32) -> Handle {
         Handle { index, generation: self.entries[index as usize].generation }
     }
