@@ -369,6 +369,18 @@ fn options_that_do_nothing_in_a_mode_are_refused() {
     let out = magmaflow(&["replay", "tests/replays/01_fly_the_cave.replay", "--verify"]);
     assert_eq!(out.status.code(), Some(2), "--verify in a window: {}", stderr(&out));
     assert!(stderr(&out).contains("--verify needs --headless"), "{}", stderr(&out));
+    let out = magmaflow(&["replay", "--verify", "tests/replays", "--until", "5"]);
+    assert_eq!(out.status.code(), Some(2), "--until on a folder: {}", stderr(&out));
+    assert!(stderr(&out).contains("--until plays one replay"), "{}", stderr(&out));
+    // A sync test longer than the replay would check nothing: it fails instead.
+    let case = "tests/replays/05_missile_sets_off_a_chain.replay";
+    let out = magmaflow(&["replay", case, "--headless", "--synctest", "1000"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+    assert!(
+        stdout(&out).contains("the sync test's 1000 frames are more than the 300 played"),
+        "{}",
+        stdout(&out)
+    );
 }
 
 #[test]

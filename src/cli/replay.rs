@@ -91,10 +91,10 @@ pub fn run(args: ReplayArgs, materials: MaterialTable) -> ExitCode {
     }
 }
 
-/// Options that only headless playing uses, refused in a window.
-fn window_refuses(args: &ReplayArgs) -> Option<&'static str> {
-    let headless_only = [
-        (args.verify, "--verify"),
+/// The options of playing one replay headless, and whether each is given.
+fn one_headless_replay(args: &ReplayArgs) -> [(bool, &'static str); 8] {
+    [
+        (args.until.is_some(), "--until"),
         (args.synctest.is_some(), "--synctest"),
         (args.render_out.is_some(), "--render-out"),
         (args.trace.is_some(), "--trace"),
@@ -102,9 +102,19 @@ fn window_refuses(args: &ReplayArgs) -> Option<&'static str> {
         (args.dump_at.is_some(), "--dump-at"),
         (args.snapshot_at.is_some(), "--snapshot-at"),
         (args.from_snapshot.is_some(), "--from-snapshot"),
-        (args.until.is_some(), "--until"),
-    ];
-    headless_only.iter().find(|(set, _)| *set).map(|(_, name)| *name)
+    ]
+}
+
+/// The first of `options` that is given.
+fn first_given(options: &[(bool, &'static str)]) -> Option<&'static str> {
+    options.iter().find(|(set, _)| *set).map(|(_, name)| *name)
+}
+
+/// Options that only headless playing uses, refused in a window.
+fn window_refuses(args: &ReplayArgs) -> Option<&'static str> {
+    let mut options = one_headless_replay(args).to_vec();
+    options.push((args.verify, "--verify"));
+    first_given(&options)
 }
 
 fn play_window(args: &ReplayArgs, loaded: Loaded) -> ExitCode {
@@ -133,6 +143,14 @@ fn play_window(args: &ReplayArgs, loaded: Loaded) -> ExitCode {
 }
 
 fn run_corpus(args: &ReplayArgs, materials: &MaterialTable) -> ExitCode {
+    let mut options = one_headless_replay(args).to_vec();
+    options.extend([(args.force, "--force"), (args.level.is_some(), "--level")]);
+    if let Some(opt) = first_given(&options) {
+        eprintln!(
+            "magmaflow replay: {opt} plays one replay, not regression cases (drop --junit or name a file)"
+        );
+        return ExitCode::from(2);
+    }
     let cases = match corpus::cases(&args.path) {
         Ok(c) => c,
         Err(e) => {

@@ -90,6 +90,13 @@ pub fn verify(
         last_good_state: None,
     };
     let mut sync = opts.synctest.filter(|n| *n > 0).map(|n| SyncTest::new(n as usize, game));
+    if let Some(n) = opts.synctest.filter(|&n| n > 0 && u64::from(n) > stop.saturating_sub(start)) {
+        // A window longer than what is played would roll back nothing: say so as a failure.
+        let part =
+            format!("the sync test's {n} frames are more than the {} played", stop.saturating_sub(start));
+        verdict.sync = Some(Located { frame: start, diffs: vec![StateDiff { part, differing: 0 }] });
+        return verdict;
+    }
     let mut last_good = (start, game.state());
     for frame in start..stop {
         let input = inputs[frame as usize];
