@@ -7,12 +7,20 @@ fn have(cmd: &str) -> bool {
     Command::new("sh").args(["-c", &format!("command -v {cmd}")]).output().is_ok_and(|o| o.status.success())
 }
 
+/// Whether xvfb-run is here; without it the test says it skips, and under CI=true fails.
+fn xvfb_or_skip() -> bool {
+    if have("xvfb-run") {
+        return true;
+    }
+    let msg = "xvfb-run not found: install xvfb (make test does) to run the window smoke test";
+    assert!(std::env::var("CI").as_deref() != Ok("true"), "{msg}");
+    eprintln!("skipped: {msg}");
+    false
+}
+
 #[test]
 fn play_opens_a_window_renders_frames_and_exits_cleanly() {
-    if !have("xvfb-run") {
-        let msg = "xvfb-run not found: install xvfb (make test does) to run the window smoke test";
-        assert!(std::env::var("CI").as_deref() != Ok("true"), "{msg}");
-        eprintln!("skipped: {msg}");
+    if !xvfb_or_skip() {
         return;
     }
     let out = Command::new("xvfb-run")
@@ -36,10 +44,7 @@ fn play_opens_a_window_renders_frames_and_exits_cleanly() {
 
 #[test]
 fn a_replay_plays_in_a_window_from_the_frame_it_seeks_to() {
-    if !have("xvfb-run") {
-        let msg = "xvfb-run not found: install xvfb (make test does) to run the window smoke test";
-        assert!(std::env::var("CI").as_deref() != Ok("true"), "{msg}");
-        eprintln!("skipped: {msg}");
+    if !xvfb_or_skip() {
         return;
     }
     let out = Command::new("xvfb-run")

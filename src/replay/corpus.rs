@@ -174,10 +174,7 @@ fn run_case_checked(
     materials: &MaterialTable,
     result: &mut CaseResult,
 ) -> Result<(), ReplayError> {
-    let expect = match expect_path(path) {
-        p if p.is_file() => read_expectations(&p)?,
-        _ => Expectations::default(),
-    };
+    let expect = expectations_beside(path)?;
     let loaded = open(path, materials, None, false)?;
     let mut game = Game::new(&loaded.level, loaded.materials.clone());
     let inputs = loaded.replay.inputs();
@@ -192,8 +189,7 @@ fn run_case_checked(
     };
     let verdict = verify(&mut game, &inputs, 0, &loaded.replay.checkpoints, loaded.replay.end, opts);
     drop(after);
-    let stats = stats_value(&mut game);
-    failures.extend(expect.checks.iter().filter(|c| c.at.is_none()).filter_map(|c| c.failure(&stats)));
+    failures.extend(end_failures(&expect.checks, &mut game));
     for c in expect.checks.iter().filter(|c| c.at.is_some_and(|t| t == 0 || t > verdict.frames)) {
         failures.push(format!(
             "{} at frame {} was never checked ({} frames played)",
@@ -235,6 +231,20 @@ fn checks_at<'a>(checks: &'a [Check], failures: &'a mut Vec<String>) -> impl FnM
     }
 }
 
+/// The expectations beside a case's replay (none: no checks, no sync test).
+fn expectations_beside(replay: &Path) -> Result<Expectations, ReplayError> {
+    match expect_path(replay) {
+        p if p.is_file() => read_expectations(&p),
+        _ => Ok(Expectations::default()),
+    }
+}
+
+/// The failures of the checks due at the last frame (those without `at`).
+fn end_failures(checks: &[Check], game: &mut Game) -> Vec<String> {
+    let stats = stats_value(game);
+    checks.iter().filter(|c| c.at.is_none()).filter_map(|c| c.failure(&stats)).collect()
+}
+
 fn stats_value(game: &mut Game) -> serde_json::Value {
     serde_json::to_value(game.stats()).unwrap_or(serde_json::Value::Null)
 }
@@ -243,28 +253,25 @@ fn stats_value(game: &mut Game) -> serde_json::Value {
 /// hold; the file is left alone when they do not.
 pub fn rehash_case(path: &Path, materials: &MaterialTable) -> Result<String, ReplayError> {
     let file = path.display().to_string();
-    let expect = match expect_path(path) {
-        p if p.is_file() => read_expectations(&p)?,
-        _ => Expectations::default(),
-    };
+    let expect = expectations_beside(path)?;
     let loaded = open(path, materials, None, true)?;
     let mut game = Game::new(&loaded.level, loaded.materials.clone());
     let inputs = loaded.replay.inputs();
     let mut failures = Vec::new();
     let mut checkpoints = Vec::new();
     {
+        // Played as a verification with nothing to compare, recording the hashes as it goes.
         let mut checks = checks_at(&expect.checks, &mut failures);
-        for (i, input) in inputs.iter().enumerate() {
-            game.step(*input);
-            let frame = i as u64 + 1;
-            checks(frame, &mut game);
+        let mut after = |frame: u64, game: &mut Game| {
+            checks(frame, game);
             if frame.is_multiple_of(CHECKPOINT_FRAMES) {
                 checkpoints.push((frame, game.state_hash()));
             }
-        }
+        };
+        let opts = VerifyOpts { until: None, synctest: None, after_frame: &mut after, result: None };
+        verify(&mut game, &inputs, 0, &[], None, opts);
     }
-    let stats = stats_value(&mut game);
-    failures.extend(expect.checks.iter().filter(|c| c.at.is_none()).filter_map(|c| c.failure(&stats)));
+    failures.extend(end_failures(&expect.checks, &mut game));
     if !failures.is_empty() {
         return Err(ReplayError::whole(
             &file,
