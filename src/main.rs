@@ -92,6 +92,10 @@ enum Command {
         /// default 32768,131072 (`--quick`: 32768).
         #[arg(long, value_delimiter = ',')]
         particles: Option<Vec<usize>>,
+        /// Only these scenes (sim), e.g. `--scenes small_level,lake`: dam_break, column,
+        /// mixing, small_level, heat, reacting, lake, tanks.
+        #[arg(long, value_delimiter = ',')]
+        scenes: Option<Vec<String>>,
     },
     /// Open the stage editor.
     Edit { level: Option<PathBuf> },
@@ -148,8 +152,8 @@ fn main() -> ExitCode {
             let Some((level, table)) = load_level(&level) else { return ExitCode::from(2) };
             render_frame(&level, table, ticks, &out, &size)
         }
-        Command::Bench { what, json, frames, quick, threads, particles } => {
-            bench(what, json, frames, quick, threads, particles)
+        Command::Bench { what, json, frames, quick, threads, particles, scenes } => {
+            bench(what, json, frames, quick, threads, particles, scenes)
         }
         Command::Edit { .. } => not_yet("edit"),
     }
@@ -263,6 +267,7 @@ fn bench(
     quick: bool,
     threads: Option<Vec<usize>>,
     particles: Option<Vec<usize>>,
+    scenes: Option<Vec<String>>,
 ) -> ExitCode {
     let threads = threads.unwrap_or(if quick { vec![2] } else { vec![1, 2] });
     let printed = match what {
@@ -276,6 +281,7 @@ fn bench(
             if let Some(sizes) = particles {
                 opts.sizes = sizes;
             }
+            opts.scenes = scenes.unwrap_or_default();
             let rows = sim_bench::run(&opts);
             report(&rows, json, || sim_bench::format_table(&rows))
         }

@@ -178,6 +178,23 @@ impl WallMap {
         }
     }
 
+    /// Sets every pixel whose centre lies inside `points` (even-odd rule, sampled at pixel
+    /// centres: shared edges of adjacent polygons never leave a gap or a double row) to `wall`.
+    pub fn fill_polygon(&mut self, points: &[(f32, f32)], wall: bool) {
+        let mut crossings = Vec::new();
+        for y in 0..self.height {
+            polygon_row_crossings(points, y as f32 + 0.5, &mut crossings);
+            for pair in crossings.chunks_exact(2) {
+                // Pixel x is inside when x + 0.5 lies in [a, b).
+                let x0 = (pair[0] - 0.5).ceil().max(0.0) as u32;
+                let x1 = ((pair[1] - 0.5).ceil().max(0.0) as u32).min(self.width);
+                for x in x0..x1 {
+                    self.set(x, y, wall);
+                }
+            }
+        }
+    }
+
     /// Row-major bits, `width * height` long.
     pub fn bits(&self) -> &[bool] {
         &self.bits
@@ -187,6 +204,19 @@ impl WallMap {
     pub fn wall_count(&self) -> usize {
         self.bits.iter().filter(|&&b| b).count()
     }
+}
+
+/// The x positions where the horizontal line at `y` crosses the polygon's edges, sorted.
+pub fn polygon_row_crossings(points: &[(f32, f32)], y: f32, out: &mut Vec<f32>) {
+    out.clear();
+    for (i, &(ax, ay)) in points.iter().enumerate() {
+        let (bx, by) = points[(i + 1) % points.len()];
+        // Half-open in y so a vertex on the scanline counts once.
+        if (ay <= y) != (by <= y) {
+            out.push(ax + (y - ay) / (by - ay) * (bx - ax));
+        }
+    }
+    out.sort_by(f32::total_cmp);
 }
 
 #[cfg(test)]

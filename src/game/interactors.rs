@@ -24,7 +24,7 @@ pub struct Interactors {
 
 impl Interactors {
     /// A ring of `count` interactors of `radius` on a circle of `ring` around the centre, plus
-    /// one at the centre, so particles cannot slip between them into the hull.
+    /// one at the centre (`ParticleWorld::spawn_ring`).
     pub fn ring(
         world: &mut ParticleWorld,
         centre: Vec2,
@@ -32,13 +32,7 @@ impl Interactors {
         count: usize,
         radius: f32,
     ) -> Interactors {
-        let mut offsets = vec![Vec2::ZERO];
-        offsets.extend((0..count).map(|i| {
-            let a = i as f32 / count as f32 * std::f32::consts::TAU;
-            Vec2::new(libm::cosf(a), libm::sinf(a)) * ring
-        }));
-        let handles =
-            offsets.iter().filter_map(|o| world.spawn_interactor(centre + *o, radius).ok()).collect();
+        let (offsets, handles) = world.spawn_ring(centre, ring, count, radius);
         Interactors { offsets, handles }
     }
 }

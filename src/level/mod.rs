@@ -11,7 +11,7 @@ use std::path::Path;
 
 pub use error::{LevelError, LevelErrors};
 pub use locate::{Locations, TextPos, locate};
-pub use raster::{fill_polygon, lattice_points, rasterise_walls};
+pub use raster::{lattice_points, rasterise_walls};
 pub use schema::{Base, Emitter, EntitySpec, LEVEL_VERSION, LevelFile, Pool, Shape, WallShape};
 
 use crate::field::WallMap;

@@ -1,11 +1,11 @@
 //! Rasterises the level's vector walls into the wall bitmap, and pools into lattice points.
 //!
-//! Scanline polygon fill with the even-odd rule, sampled at pixel centres: a pixel is inside when
-//! its centre is, so shared edges of adjacent polygons never leave a gap or a double row.
+//! Polygons are filled by `WallMap::fill_polygon` (even-odd, sampled at pixel centres).
 
 use glam::Vec2;
 
 use super::schema::{Base, LevelFile, Shape, WallShape};
+use crate::field::wallmap::polygon_row_crossings;
 use crate::field::{FieldError, WallMap};
 
 /// The level's wall bitmap: `base`, then each wall shape painted in order.
@@ -17,46 +17,13 @@ pub fn rasterise_walls(level: &LevelFile) -> Result<WallMap, FieldError> {
     }
     for shape in &level.walls {
         let wall = matches!(shape, WallShape::Solid { .. });
-        fill_polygon(&mut walls, shape.points(), wall);
+        walls.fill_polygon(shape.points(), wall);
     }
     Ok(walls)
 }
 
 fn fill_all(walls: &mut WallMap) {
-    for y in 0..walls.height() {
-        for x in 0..walls.width() {
-            walls.set(x, y, true);
-        }
-    }
-}
-
-/// Sets every pixel whose centre lies inside `points` (even-odd) to `wall`.
-pub fn fill_polygon(walls: &mut WallMap, points: &[(f32, f32)], wall: bool) {
-    let mut crossings = Vec::new();
-    for y in 0..walls.height() {
-        polygon_row_crossings(points, y as f32 + 0.5, &mut crossings);
-        for pair in crossings.chunks_exact(2) {
-            // Pixel x is inside when x + 0.5 lies in [a, b).
-            let x0 = (pair[0] - 0.5).ceil().max(0.0) as u32;
-            let x1 = ((pair[1] - 0.5).ceil().max(0.0) as u32).min(walls.width());
-            for x in x0..x1 {
-                walls.set(x, y, wall);
-            }
-        }
-    }
-}
-
-/// The x positions where the horizontal line at `y` crosses the polygon's edges, sorted.
-fn polygon_row_crossings(points: &[(f32, f32)], y: f32, out: &mut Vec<f32>) {
-    out.clear();
-    for (i, &(ax, ay)) in points.iter().enumerate() {
-        let (bx, by) = points[(i + 1) % points.len()];
-        // Half-open in y so a vertex on the scanline counts once.
-        if (ay <= y) != (by <= y) {
-            out.push(ax + (y - ay) / (by - ay) * (bx - ax));
-        }
-    }
-    out.sort_by(f32::total_cmp);
+    walls.fill_rect(crate::field::Rect::full(walls.width(), walls.height()), true);
 }
 
 /// Points of a square lattice of `spacing` inside `shape` and in open space, row by row.
@@ -107,7 +74,7 @@ mod tests {
     #[test]
     fn a_square_fills_exactly_its_pixels() {
         let mut walls = WallMap::new(32, 32).unwrap();
-        fill_polygon(&mut walls, &[(4.0, 4.0), (12.0, 4.0), (12.0, 10.0), (4.0, 10.0)], true);
+        walls.fill_polygon(&[(4.0, 4.0), (12.0, 4.0), (12.0, 10.0), (4.0, 10.0)], true);
         assert_eq!(count_walls(&walls), 8 * 6);
         assert!(walls.is_wall(4, 4) && walls.is_wall(11, 9));
         assert!(!walls.is_wall(12, 9) && !walls.is_wall(3, 4) && !walls.is_wall(4, 10));
@@ -116,19 +83,19 @@ mod tests {
     #[test]
     fn adjacent_polygons_leave_no_gap_and_no_overlap() {
         let mut walls = WallMap::new(32, 32).unwrap();
-        fill_polygon(&mut walls, &[(0.0, 0.0), (16.3, 0.0), (9.7, 32.0), (0.0, 32.0)], true);
+        walls.fill_polygon(&[(0.0, 0.0), (16.3, 0.0), (9.7, 32.0), (0.0, 32.0)], true);
         let left = count_walls(&walls);
-        fill_polygon(&mut walls, &[(16.3, 0.0), (32.0, 0.0), (32.0, 32.0), (9.7, 32.0)], true);
+        walls.fill_polygon(&[(16.3, 0.0), (32.0, 0.0), (32.0, 32.0), (9.7, 32.0)], true);
         assert_eq!(count_walls(&walls), 32 * 32);
         let mut right = WallMap::new(32, 32).unwrap();
-        fill_polygon(&mut right, &[(16.3, 0.0), (32.0, 0.0), (32.0, 32.0), (9.7, 32.0)], true);
+        right.fill_polygon(&[(16.3, 0.0), (32.0, 0.0), (32.0, 32.0), (9.7, 32.0)], true);
         assert_eq!(left + count_walls(&right), 32 * 32);
     }
 
     #[test]
     fn a_triangle_has_the_area_of_a_triangle() {
         let mut walls = WallMap::new(200, 200).unwrap();
-        fill_polygon(&mut walls, &[(10.0, 10.0), (190.0, 10.0), (10.0, 190.0)], true);
+        walls.fill_polygon(&[(10.0, 10.0), (190.0, 10.0), (10.0, 190.0)], true);
         let area = 0.5 * 180.0 * 180.0;
         assert!((count_walls(&walls) as f32 - area).abs() < 180.0 * 1.5);
     }
@@ -136,7 +103,7 @@ mod tests {
     #[test]
     fn lattice_points_skip_walls_and_respect_spacing() {
         let mut walls = WallMap::new(64, 64).unwrap();
-        fill_polygon(&mut walls, &[(0.0, 0.0), (64.0, 0.0), (64.0, 8.0), (0.0, 8.0)], true);
+        walls.fill_polygon(&[(0.0, 0.0), (64.0, 0.0), (64.0, 8.0), (0.0, 8.0)], true);
         let shape = Shape::Rect { min: (0.0, 0.0), max: (40.0, 40.0) };
         let pts = lattice_points(&shape, 4.0, &walls);
         // 10 columns x 10 rows, minus the two rows (y = 2, 6) inside the wall band.

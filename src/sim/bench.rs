@@ -27,8 +27,12 @@ pub struct SimBenchRow {
     pub max_penetration: f32,
     /// (E_end - E_start) / |E_start| over the timed frames.
     pub energy_drift: f64,
-    /// What was varied (sweep rows).
+    /// What was varied (sweep rows), or when in the run the row was taken.
     pub knob: String,
+    /// Fraction of the particles asleep at the end of the row (resting scenes).
+    pub asleep: Option<f64>,
+    /// (height - rest packing height) / rest packing height of a resting column or lake.
+    pub height_error: Option<f64>,
 }
 
 #[derive(Clone, Debug)]
@@ -42,11 +46,20 @@ pub struct BenchOpts {
     pub warmup: usize,
     /// Include the accuracy sweep.
     pub sweep: bool,
+    /// Run only the scenes of these names (all when empty).
+    pub scenes: Vec<String>,
 }
 
 impl Default for BenchOpts {
     fn default() -> Self {
-        BenchOpts { sizes: vec![32_768, 131_072], threads: vec![1, 2], frames: 30, warmup: 30, sweep: true }
+        BenchOpts {
+            sizes: vec![32_768, 131_072],
+            threads: vec![1, 2],
+            frames: 30,
+            warmup: 30,
+            sweep: true,
+            scenes: Vec::new(),
+        }
     }
 }
 
@@ -58,14 +71,19 @@ fn median(mut xs: Vec<f64>) -> f64 {
 /// Times `frames` ticks of `s` after `warmup` and measures its errors.
 fn measure(mut s: Scene, threads: usize, opts: &BenchOpts, knob: String) -> SimBenchRow {
     for _ in 0..opts.warmup {
-        s.world.step();
+        s.step();
     }
+    timed(&mut s, threads, opts.frames.max(30), knob)
+}
+
+/// Times the next `frames` ticks of `s` and measures its errors at the end.
+fn timed(s: &mut Scene, threads: usize, frames: usize, knob: String) -> SimBenchRow {
     let e0 = s.world.mechanical_energy();
     let mut total = Vec::new();
     let mut stages: Vec<Vec<f64>> = vec![Vec::new(); Stage::ALL.len()];
-    for _ in 0..opts.frames.max(30) {
+    for _ in 0..frames {
         let t = Instant::now();
-        s.world.step();
+        s.step();
         total.push(t.elapsed().as_secs_f64() * 1e3);
         for (k, st) in Stage::ALL.iter().enumerate() {
             stages[k].push(s.world.stage_times().get(*st).as_secs_f64() * 1e3);
@@ -84,6 +102,8 @@ fn measure(mut s: Scene, threads: usize, opts: &BenchOpts, knob: String) -> SimB
         max_penetration: s.world.max_wall_penetration(),
         energy_drift: if e0 != 0.0 { (e1 - e0) / e0.abs() } else { 0.0 },
         knob,
+        asleep: s.rest_height.map(|_| s.world.sleepers() as f64 / s.world.len().max(1) as f64),
+        height_error: s.rest_height.map(|h0| ((s.world.fluid_height(s.interior) - h0) / h0) as f64),
     }
 }
 
@@ -100,18 +120,75 @@ fn column_of(n: usize) -> Scene {
     scenes::column(n / width, width)
 }
 
+impl BenchOpts {
+    fn wants(&self, scene: &str) -> bool {
+        self.scenes.is_empty() || self.scenes.iter().any(|s| s == scene)
+    }
+}
+
 pub fn run(opts: &BenchOpts) -> Vec<SimBenchRow> {
     let mut rows = Vec::new();
     for &threads in &opts.threads {
         for &n in &opts.sizes {
-            rows.push(in_pool(threads, || measure(scenes::dam_break(n), threads, opts, String::new())));
-            rows.push(in_pool(threads, || measure(column_of(n), threads, opts, String::new())));
+            if opts.wants("dam_break") {
+                rows.push(in_pool(threads, || measure(scenes::dam_break(n), threads, opts, String::new())));
+            }
+            if opts.wants("column") {
+                rows.push(in_pool(threads, || measure(column_of(n), threads, opts, String::new())));
+            }
         }
-        rows.push(in_pool(threads, || measure(scenes::mixing(20_000), threads, opts, String::new())));
+        if opts.wants("mixing") {
+            rows.push(in_pool(threads, || measure(scenes::mixing(20_000), threads, opts, String::new())));
+        }
+        rows.extend(level_scale(opts, threads));
     }
-    if opts.sweep {
+    if opts.wants("reacting") {
+        let threads = opts.threads.iter().copied().max().unwrap_or(2);
+        rows.extend(in_pool(threads, || windows(scenes::reacting(), threads, 6, 300)));
+    }
+    if opts.wants("lake") {
+        let threads = opts.threads.iter().copied().max().unwrap_or(2);
+        rows.extend(in_pool(threads, || lake(threads, opts)));
+    }
+    if opts.sweep && opts.wants("tanks") {
         rows.extend(settled(opts));
+    }
+    if opts.sweep && opts.wants("column") {
         rows.extend(sweep(opts));
+    }
+    rows
+}
+
+/// The level-scale scenes (the level-scale issue): a small level with the ship's interactors
+/// and a pool heated every tick, timed over 120 frames after a second of play.
+fn level_scale(opts: &BenchOpts, threads: usize) -> Vec<SimBenchRow> {
+    let level = BenchOpts { warmup: opts.warmup.max(60), frames: opts.frames.max(120), ..opts.clone() };
+    let mut rows = Vec::new();
+    if opts.wants("small_level") {
+        rows.push(in_pool(threads, || measure(scenes::small_level(), threads, &level, String::new())));
+    }
+    if opts.wants("heat") {
+        rows.push(in_pool(threads, || measure(scenes::heat(), threads, &level, String::new())));
+    }
+    rows
+}
+
+/// `count` consecutive windows of `ticks` ticks from the start, one row each.
+fn windows(mut s: Scene, threads: usize, count: usize, ticks: usize) -> Vec<SimBenchRow> {
+    (0..count).map(|k| timed(&mut s, threads, ticks, format!("ticks {}-{}", k * ticks, (k + 1) * ticks))).collect()
+}
+
+/// The lake left alone: its awake cost over the first second, then how much of it sleeps, what
+/// it costs and how high it stands at 5, 10, 20 and 30 s.
+fn lake(threads: usize, opts: &BenchOpts) -> Vec<SimBenchRow> {
+    let mut s = scenes::lake();
+    let frames = opts.frames.max(30);
+    let mut rows = vec![timed(&mut s, threads, 60, "awake, 0-1 s".into())];
+    for at in [5u64, 10, 20, 30] {
+        while s.world.tick() + frames as u64 / 2 < at * 60 {
+            s.step();
+        }
+        rows.push(timed(&mut s, threads, frames, format!("at {at} s")));
     }
     rows
 }
@@ -151,13 +228,14 @@ fn sweep(opts: &BenchOpts) -> Vec<SimBenchRow> {
 
 pub fn format_table(rows: &[SimBenchRow]) -> String {
     let mut out = String::from(
-        "| scene | knob | particles | threads | substeps | ms/frame | grid | contact | heat | integrate | react | compact | events | rms speed (d/tick) | min pair (d) | wall pen (px) | energy drift |\n",
+        "| scene | knob | particles | threads | substeps | ms/frame | grid | contact | heat | integrate | react | compact | events | rms speed (d/tick) | min pair (d) | wall pen (px) | energy drift | asleep | height vs rest |\n",
     );
-    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    let percent = |x: Option<f64>| x.map_or("".to_string(), |x| format!("{:+.1} %", 100.0 * x));
     for r in rows {
         let stages: Vec<String> = r.stage_ms.iter().map(|(_, ms)| format!("{ms:.2}")).collect();
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {:.2} | {} | {:.1e} | {:.3} | {:.3} | {:+.1e} |\n",
+            "| {} | {} | {} | {} | {} | {:.2} | {} | {:.1e} | {:.3} | {:.3} | {:+.1e} | {} | {} |\n",
             r.scene,
             r.knob,
             r.particles,
@@ -168,7 +246,9 @@ pub fn format_table(rows: &[SimBenchRow]) -> String {
             r.rms_speed,
             r.min_pair_distance,
             r.max_penetration,
-            r.energy_drift
+            r.energy_drift,
+            r.asleep.map_or(String::new(), |a| format!("{:.0} %", 100.0 * a)),
+            percent(r.height_error),
         ));
     }
     out

@@ -357,6 +357,50 @@ impl Contacts {
         halfshell::run(grid, par, &kernel, &mut self.sums, &mut Vec::new());
     }
 
+    /// The pairs of each interactor (sorted indices `interactors`, in handle order) with the
+    /// particles within its reach, which may span several cells: the push on each particle
+    /// (an interactor is pinned: nothing acts on it), added after the half-shell's sums one
+    /// interactor at a time, so the order never depends on the thread count.
+    pub fn interactor_pairs(&mut self, grid: &Grid, interactors: &[usize], params: &ContactParams) {
+        let law = Law {
+            damping_less_visc: params.damping - params.viscosity,
+            visc: params.viscosity,
+            wake_step2: params.wake_step2,
+        };
+        match (params.touched, params.sleepers) {
+            (false, false) => self.pairs_of::<false, false>(grid, interactors, law),
+            (false, true) => self.pairs_of::<false, true>(grid, interactors, law),
+            (true, false) => self.pairs_of::<true, false>(grid, interactors, law),
+            (true, true) => self.pairs_of::<true, true>(grid, interactors, law),
+        }
+    }
+
+    fn pairs_of<const TOUCHED: bool, const SLEEP: bool>(&mut self, grid: &Grid, interactors: &[usize], law: Law) {
+        for &k in interactors {
+            let (hk, size) = (grid.hot(k), grid.cold[k].core);
+            let at = Vec2::new(hk.x, hk.y);
+            for (a, b) in grid.rows_around(at, size + grid.cut_radius()) {
+                for j in a..b {
+                    let hj = grid.hot(j);
+                    let (delta, cut) = (Vec2::new(hj.x, hj.y) - at, hj.radius + size);
+                    let d = delta.length();
+                    // Other interactors' radius is NaN: never near.
+                    if !(d < cut) {
+                        continue;
+                    }
+                    let cold = grid.cold[j];
+                    let me = Me { index: j as u32, hot: hj, cold, row: &self.pairs[cold.mat as usize % MAX_MATERIALS] };
+                    let geo = PairGeometry { d, n: delta / d, cut };
+                    // SAFETY: k is a sorted index of the grid (`Interactors::sorted`).
+                    let hit = unsafe { pair::<false, SLEEP>(&me, law, k, geo, (&grid.hot.radius, &grid.cold)) };
+                    if let Some(hit) = hit {
+                        add::<false, TOUCHED, SLEEP>(&mut self.sums[j], &hit, hit.to_me, hit.other_mat);
+                    }
+                }
+            }
+        }
+    }
+
     fn fill_pairs(&mut self, t: &MaterialTable, p: &ContactParams) {
         let n = t.len();
         for (a, row) in self.pairs.iter_mut().enumerate().take(n) {

@@ -271,9 +271,25 @@ impl Grid {
         Cell { end, rows, dormant: self.dormant_around(key) }
     }
 
-    /// The candidate ranges of sorted index `k` (`Cell::ranges`).
-    pub fn neighbours(&self, k: usize) -> [(usize, usize); 4] {
-        self.cell_at(k).ranges(k)
+    /// The sorted-index ranges of the cells within `reach` of `p`, a row of cells each: the
+    /// candidates of an interactor, whose reach may span more than one cell.
+    pub fn rows_around(&self, p: Vec2, reach: f32) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let inv_cell = 1.0 / self.cell;
+        let (xmax, ymax) = ((self.gw - 3) as f32, (self.gh - 3) as f32);
+        let x0 = onto_grid((p.x - reach) * inv_cell, xmax) as usize + 1;
+        let x1 = onto_grid((p.x + reach) * inv_cell, xmax) as usize + 1;
+        let y0 = onto_grid((p.y - reach) * inv_cell, ymax) as usize + 1;
+        let y1 = onto_grid((p.y + reach) * inv_cell, ymax) as usize + 1;
+        (y0..=y1).map(move |y| {
+            let row = y * self.gw;
+            (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize)
+        })
+    }
+
+    /// Half the cell size: the largest contact radius (or reach) of a particle that is not an
+    /// interactor.
+    pub fn cut_radius(&self) -> f32 {
+        self.cell * 0.5
     }
 
     /// True when no cell of the 3x3 around `key` holds an awake particle.
@@ -494,12 +510,12 @@ impl<'a> Bodies<'a> {
         }
     }
 
-    /// The largest radius a body can have: an interactor's own size, else its material's radius
-    /// with the largest bias.
+    /// The largest radius a body can have: its material's radius with the largest bias (NaN,
+    /// never near, for an interactor: its pairs have a pass of their own, `Grid::rows_around`).
     #[inline(always)]
     fn reach(&self, c: &Cold) -> f32 {
         let m = self.mats[c.mat as usize % MAX_MATERIALS];
-        if m.interactor { c.core } else { m.reach }
+        if m.interactor { f32::NAN } else { m.reach }
     }
 
     /// The body of slot `i`.
@@ -520,7 +536,10 @@ impl<'a> Bodies<'a> {
         }
         let core = m.radius + if m.interactor { bias } else { 0.0 };
         let asleep = sleep::asleep(flags[i], self.sleep_after);
-        Body { pos, radius: m.radius + bias, cold: Cold { vel, core, mat, asleep }, key: self.keys[i] }
+        // An interactor is never near in the pair stages (its size is its core): its pairs run
+        // in a pass of their own, so the cells need not be sized for it.
+        let radius = if m.interactor { f32::NAN } else { m.radius + bias };
+        Body { pos, radius, cold: Cold { vel, core, mat, asleep }, key: self.keys[i] }
     }
 }
 

@@ -86,7 +86,7 @@ impl Interactors {
         self.list.is_empty()
     }
 
-    /// Largest interactor radius (cell size must cover it).
+    /// Largest interactor radius.
     pub fn max_radius(&self, p: &Particles, table: &MaterialTable) -> f32 {
         let radius = |&(i, _): &(u32, Acc)| {
             let s = p.handles.slot_of_index(i);
@@ -119,30 +119,32 @@ impl Interactors {
     /// Adds this substep's contacts of every interactor.
     pub fn record(&mut self, p: &Particles, grid: &Grid, table: &MaterialTable, dt: f32) {
         assert!(grid.heat_terms, "the grid of a substep with interactors holds the reaches and temperatures");
+        let widest = self.max_radius(p, table);
         for (index, acc) in &mut self.list {
             let k = grid.inv[p.handles.slot_of_index(*index)] as usize;
-            let hi = grid.hot(k);
+            let (hi, size) = (grid.hot(k), grid.cold[k].core);
             let own = table.get(MaterialId(grid.cold[k].mat));
             let mut counts = [0u32; MAX_MATERIALS];
-            for (a, b) in grid.neighbours(k) {
+            let at = Vec2::new(hi.x, hi.y);
+            for (a, b) in grid.rows_around(at, size + grid.cut_radius().max(widest)) {
                 for ((j, c), &tj) in (a..b).zip(&grid.cold[a..b]).zip(&grid.temp[a..b]) {
                     let h = grid.hot(j);
                     let other = table.get(MaterialId(c.mat));
-                    let d = Vec2::new(h.x - hi.x, h.y - hi.y).length();
-                    if d >= hi.radius + h.radius {
-                        continue;
-                    }
+                    let d = Vec2::new(h.x, h.y).distance(at);
                     if other.phase == Phase::Interactor {
                         let them = p.handle[grid.perm[j] as usize];
-                        if them != *index {
+                        if them != *index && d < size + c.core {
                             acc.touch(them);
                         }
+                        continue;
+                    }
+                    if !(d < size + h.radius) {
                         continue;
                     }
                     counts[c.mat as usize] += 1;
                     let (ka, kb) = (own.conductivity, other.conductivity);
                     if ka > 0.0 && kb > 0.0 {
-                        let w = 1.0 - d / (hi.reach + h.reach);
+                        let w = 1.0 - d / (size + h.reach);
                         acc.heat += 2.0 * ka * kb / (ka + kb) * w * (tj - own.temperature) * dt;
                     }
                 }
@@ -151,6 +153,11 @@ impl Interactors {
                 *c = (*c).max(n);
             }
         }
+    }
+
+    /// The sorted indices of the interactors in `grid`, in handle order.
+    pub(crate) fn sorted(&self, p: &Particles, grid: &Grid) -> Vec<usize> {
+        self.list.iter().map(|(index, _)| grid.inv[p.handles.slot_of_index(*index)] as usize).collect()
     }
 
     pub fn contacts(&self, h: Handle) -> InteractorContacts {

@@ -4,6 +4,7 @@
 
 use super::material::Phase;
 use super::world::ParticleWorld;
+use crate::field::Rect;
 use glam::Vec2;
 
 impl ParticleWorld {
@@ -97,6 +98,29 @@ impl ParticleWorld {
             .filter(|&i| self.table.get(p.material[i]).phase != Phase::Interactor)
             .map(|i| self.table.get(p.material[i]).mass as f64 * p.enthalpy[i] as f64)
             .sum()
+    }
+
+    /// How high the fluid in `interior` stands above its floor (px): the median over columns
+    /// two diameters wide of the top of each column's highest particle (one stray particle
+    /// does not count).
+    pub fn fluid_height(&self, interior: Rect) -> f32 {
+        let p = &self.state.particles;
+        let bin = 8.0;
+        let bins = ((interior.x1 - interior.x0) as f32 / bin).ceil().max(1.0) as usize;
+        let mut top = vec![f32::INFINITY; bins];
+        for i in self.free() {
+            let r = self.table.get(p.material[i]).radius;
+            let k = ((p.pos[i].x - interior.x0 as f32) / bin).floor();
+            if k >= 0.0 && (k as usize) < bins {
+                top[k as usize] = top[k as usize].min(p.pos[i].y - r);
+            }
+        }
+        let mut tops: Vec<f32> = top.into_iter().filter(|t| t.is_finite()).collect();
+        if tops.is_empty() {
+            return 0.0;
+        }
+        tops.sort_by(f32::total_cmp);
+        interior.y1 as f32 - tops[tops.len() / 2]
     }
 
     /// Smallest and largest temperature of non-interactor particles.

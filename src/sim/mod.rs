@@ -10,6 +10,7 @@ mod compact;
 pub mod config;
 mod contact;
 mod counting_sort;
+mod emitter;
 pub mod events;
 mod grid;
 mod halfshell;
@@ -34,6 +35,7 @@ mod thermo;
 mod world;
 
 pub use config::{Parallelism, SimConfig};
+pub use emitter::Emitter;
 pub use events::{Explosion, Foam, TickEvents};
 pub use interactor::{InteractorContacts, MaterialCount};
 pub use material::{Explosive, Material, MaterialId, MaterialTable, Phase, Reaction, Transition};

@@ -5,6 +5,8 @@
 
 use super::config::SimConfig;
 use super::material::{MaterialId, MaterialTable};
+use super::emitter::Emitter;
+use super::store::Handle;
 use super::world::ParticleWorld;
 use crate::field::{Rect, WallMap};
 use glam::Vec2;
@@ -21,6 +23,62 @@ pub struct Scene {
     pub world: ParticleWorld,
     /// The free inside of the box.
     pub interior: Rect,
+    /// Sources run before each tick (a level's vents).
+    pub emitters: Vec<Emitter>,
+    /// Interactor rings flown along a loop (a ship), moved before each tick.
+    pub flyers: Vec<Flyer>,
+    /// The height of a resting column's rest packing (`rest_height`), where the scene is one.
+    pub rest_height: Option<f32>,
+}
+
+impl Scene {
+    fn new(name: &'static str, world: ParticleWorld, interior: Rect) -> Scene {
+        Scene { name, world, interior, emitters: Vec::new(), flyers: Vec::new(), rest_height: None }
+    }
+
+    /// One tick as a level runs it: the emitters spawn, the flyers move, the world steps.
+    pub fn step(&mut self) {
+        let (tick, dt) = (self.world.tick(), self.world.config().tick_dt());
+        for e in &mut self.emitters {
+            e.emit(&mut self.world, tick, dt);
+        }
+        for f in &self.flyers {
+            f.fly(&mut self.world, tick + 1);
+        }
+        self.world.step();
+    }
+}
+
+/// A ring of interactors flown round a figure of eight, one lap every `period` ticks.
+pub struct Flyer {
+    pub handles: Vec<Handle>,
+    offsets: Vec<Vec2>,
+    centre: Vec2,
+    /// Half-width and half-height of the figure.
+    axes: Vec2,
+    period: u64,
+}
+
+impl Flyer {
+    /// A ship-sized ring (a centre and 8 on a 9 px circle, 3 px each) starting at the figure's
+    /// right end.
+    pub fn ship(world: &mut ParticleWorld, centre: Vec2, axes: Vec2, period: u64) -> Flyer {
+        let (offsets, handles) = world.spawn_ring(centre + Vec2::new(axes.x, 0.0), 9.0, 8, 3.0);
+        Flyer { handles, offsets, centre, axes, period: period.max(1) }
+    }
+
+    /// Where the ring's centre is at `tick`.
+    pub fn at(&self, tick: u64) -> Vec2 {
+        let a = std::f32::consts::TAU * (tick % self.period) as f32 / self.period as f32;
+        self.centre + Vec2::new(self.axes.x * libm::cosf(a), self.axes.y * libm::sinf(2.0 * a))
+    }
+
+    fn fly(&self, world: &mut ParticleWorld, tick: u64) {
+        let c = self.at(tick);
+        for (h, o) in self.handles.iter().zip(&self.offsets[..self.handles.len()]) {
+            world.move_interactor(*h, c + *o);
+        }
+    }
 }
 
 /// The shipped material table (validated by a unit test, so a failure here is a build bug).
@@ -45,7 +103,7 @@ pub fn boxed(width: u32, height: u32) -> (WallMap, Rect) {
 /// An empty box (tests spawn into it).
 pub fn empty(name: &'static str, width: u32, height: u32, config: SimConfig, capacity: usize) -> Scene {
     let (walls, interior) = boxed(width, height);
-    Scene { name, world: ParticleWorld::new(table(), walls, config, capacity), interior }
+    Scene::new(name, ParticleWorld::new(table(), walls, config, capacity), interior)
 }
 
 /// Spawns a hex-packed block: `cols` per row, `rows` rows, bottom-left particle centre at
@@ -155,6 +213,7 @@ pub fn column(layers: usize, width: usize) -> Scene {
     let mut s = empty("column", inner_w + 2 * WALL, inner_h + 2 * WALL, SimConfig::default(), capacity);
     let (x0, fy) = (s.interior.x0 as f32 + R, floor_y(s.interior));
     hex_block(&mut s.world, mat("water"), x0, fy, width, layers, None);
+    s.rest_height = Some(rest_height(layers));
     s
 }
 
@@ -270,4 +329,126 @@ pub fn melt_block() -> Scene {
     let (x0, fy) = (s.interior.x0 as f32 + R, floor_y(s.interior));
     hex_block(&mut s.world, mat("ice"), x0 + 20.0, fy, 16, 12, Some(0.0));
     s
+}
+
+/// Spawns a hex lattice `spacing` apart over `rect` (px), every point at least a radius clear of
+/// the walls (a level's pool, poured into the cave as it is). Returns how many.
+pub fn pool(w: &mut ParticleWorld, m: MaterialId, rect: Rect, spacing: f32, temperature: Option<f32>) -> usize {
+    let t = temperature.unwrap_or(w.table().get(m).temperature);
+    let row = spacing * 0.866_025_4;
+    let mut n = 0;
+    let mut y = rect.y1 as f32 - spacing / 2.0;
+    let mut odd = false;
+    while y >= rect.y0 as f32 {
+        let mut x = rect.x0 as f32 + spacing / 2.0 + if odd { spacing / 2.0 } else { 0.0 };
+        while x < rect.x1 as f32 {
+            let p = Vec2::new(x, y);
+            if w.field().sample(p) < -R {
+                n += w.spawn_hot(m, p, Vec2::ZERO, t).is_ok() as usize;
+            }
+            x += spacing;
+        }
+        y -= row;
+        odd = !odd;
+    }
+    n
+}
+
+/// The cave of `small_level` (after levels/01_water_cave.ron): a chamber carved out of rock, a
+/// pillar, a shelf and two stalactites.
+const CAVE: [(f32, f32); 12] = [
+    (60.0, 60.0),
+    (420.0, 40.0),
+    (700.0, 90.0),
+    (980.0, 50.0),
+    (1220.0, 110.0),
+    (1230.0, 380.0),
+    (1200.0, 670.0),
+    (860.0, 690.0),
+    (520.0, 660.0),
+    (300.0, 690.0),
+    (70.0, 640.0),
+    (40.0, 360.0),
+];
+const ROCKS: [&[(f32, f32)]; 4] = [
+    &[(560.0, 260.0), (640.0, 230.0), (690.0, 330.0), (650.0, 470.0), (580.0, 440.0)],
+    &[(800.0, 430.0), (1000.0, 420.0), (1010.0, 440.0), (810.0, 452.0)],
+    &[(240.0, 50.0), (270.0, 50.0), (258.0, 170.0)],
+    &[(880.0, 60.0), (910.0, 60.0), (900.0, 200.0)],
+];
+
+/// A 1280 x 720 cave like level 1, about 9,000 particles: a lake in the lower right basin
+/// topped up by a spring, the ship's interactors flying a loop through the air and over the
+/// lake, and the standing rings of three survivors, a gem, a checkpoint and the exit.
+pub fn small_level() -> Scene {
+    let mut walls = WallMap::new(1280, 720).expect("scene sizes are within MAX_SIDE");
+    walls.fill_rect(Rect::full(1280, 720), true);
+    walls.fill_polygon(&CAVE, false);
+    for rock in ROCKS {
+        walls.fill_polygon(rock, true);
+    }
+    let world = ParticleWorld::new(table(), walls, SimConfig::default(), 12_000);
+    let mut s = Scene::new("small_level", world, Rect { x0: 40, y0: 40, x1: 1230, y1: 690 });
+    let water = mat("water");
+    pool(&mut s.world, water, Rect { x0: 720, y0: 380, x1: 1200, y1: 690 }, 4.0, None);
+    s.emitters.push(Emitter::new(water, Vec2::new(1150.0, 160.0), Vec2::new(-40.0, 0.0), 120.0, Some(3600)));
+    s.flyers.push(Flyer::ship(&mut s.world, Vec2::new(560.0, 400.0), Vec2::new(420.0, 130.0), 720));
+    for (centre, ring, count, each) in [
+        ((400.0, 668.0), 6.0, 6, 2.5),
+        ((636.0, 222.0), 6.0, 6, 2.5),
+        ((900.0, 414.0), 6.0, 6, 2.5),
+        ((520.0, 190.0), 4.0, 4, 2.5),
+        ((760.0, 220.0), 10.0, 6, 3.0),
+        ((110.0, 110.0), 12.0, 8, 4.0),
+    ] {
+        s.world.spawn_ring(Vec2::from(centre), ring, count, each);
+    }
+    s
+}
+
+/// The 1280 x 720 box of the reacting and heat scenes, with an ice emitter pouring from the
+/// top centre.
+fn cave_with_ice(name: &'static str, capacity: usize) -> Scene {
+    let mut s = empty(name, 1280, 720, SimConfig::default(), capacity);
+    let ice = mat("ice");
+    s.emitters.push(Emitter::new(ice, Vec2::new(640.0, 40.0), Vec2::new(0.0, 60.0), 60.0, None));
+    s
+}
+
+/// Magma over water in a 1280 x 720 cave with an ice emitter, about 45,000 particles at
+/// spacing 4: rock and steam form where they meet, the steam rises through the magma, the ice
+/// melts on it.
+pub fn reacting() -> Scene {
+    let mut s = cave_with_ice("reacting", 60_000);
+    let x = (s.interior.x0, s.interior.x1);
+    pool(&mut s.world, mat("water"), Rect { x0: x.0, y0: 460, x1: x.1, y1: 716 }, 4.0, None);
+    pool(&mut s.world, mat("magma"), Rect { x0: x.0, y0: 210, x1: x.1, y1: 458 }, 4.0, None);
+    s
+}
+
+/// A water pool 145 layers deep in a 1280 x 720 cave with an ice emitter (heat runs every
+/// tick), about 46,000 particles.
+pub fn heat() -> Scene {
+    let mut s = cave_with_ice("heat", 60_000);
+    let x = (s.interior.x0, s.interior.x1);
+    pool(&mut s.world, mat("water"), Rect { x0: x.0, y0: 214, x1: x.1, y1: 716 }, 4.0, None);
+    s
+}
+
+/// A lake 150 layers deep and 1236 px wide at the rest packing, left alone (it settles and
+/// falls asleep), in a box with room above it for a ship.
+pub fn lake() -> Scene {
+    let (layers, width) = (150, 308);
+    let inner_w = hex_width(width).ceil() as u32;
+    let inner_h = (layers as f32 * ROW) as u32 + 80;
+    let mut s = empty("lake", inner_w + 2 * WALL, inner_h + 2 * WALL, SimConfig::default(), layers * width + 64);
+    let (x0, fy) = (s.interior.x0 as f32 + R, floor_y(s.interior));
+    hex_block(&mut s.world, mat("water"), x0, fy, width, layers, None);
+    s.rest_height = Some(rest_height(layers));
+    s
+}
+
+/// The height of the resting hex packing of `layers` layers (px, floor to the top layer's top).
+pub fn rest_height(layers: usize) -> f32 {
+    (layers.max(1) - 1) as f32 * ROW + 2.0 * R
 }

@@ -151,7 +151,13 @@ impl ParticleWorld {
             table: &self.table,
             width: self.state.walls.width() as f32,
             height: self.state.walls.height() as f32,
-            cut_radius: fluid.max(self.state.interactors.max_radius(&self.state.particles, &self.table)),
+            // Interactors have a pass of their own (contact.rs): the cells fit the rest, unless
+            // nothing else is there.
+            cut_radius: if fluid > 0.0 {
+                fluid
+            } else {
+                self.state.interactors.max_radius(&self.state.particles, &self.table)
+            },
             bias_max,
             interactor_t: (substep + 1) as f32 / substeps as f32,
             substeps,
@@ -178,6 +184,8 @@ impl ParticleWorld {
         };
         self.contacts.run(&self.grid, &self.table, &params);
         if !self.state.interactors.is_empty() {
+            let sorted = self.state.interactors.sorted(&self.state.particles, &self.grid);
+            self.contacts.interactor_pairs(&self.grid, &sorted, &params);
             self.state.interactors.record(&self.state.particles, &self.grid, &self.table, dt);
         }
     }
