@@ -16,7 +16,7 @@ use super::par;
 use std::sync::atomic::{AtomicU32, Ordering};
 
 /// A band needs this many particles to be worth its own scan of every key.
-const BAND_PARTICLES: usize = 8192;
+const BAND_PARTICLES: usize = 4096;
 
 /// The sort's output: `start[c]..start[c + 1]` are the sorted indices of cell c, `perm` maps a
 /// sorted index to its slot and `inv` a slot to its sorted index.

@@ -10,8 +10,9 @@
 //! it is deterministic: a stable sort of integer keys (the keys in parallel chunks, the sort in
 //! bands of cells that each place only their own cells' particles, counting_sort.rs), then the
 //! bodies gathered into cell order in parallel chunks. The reaches and temperatures, which only
-//! the heat and interactor passes read, are gathered only on the substeps that run those
-//! (`GridInput::heat_terms`).
+//! the heat pass reads, are gathered only on the substeps that run it (`GridInput::heat_terms`).
+//! The grid covers the cells from the first to the last that holds a particle, not the whole
+//! map: the empty rest of a level's map is not counted and summed on every substep.
 
 use super::config::Parallelism;
 use super::counting_sort::{self, CellOrder};
@@ -115,7 +116,7 @@ pub struct GridInput<'a> {
     /// Still ticks before sleeping (0: never); `sleepers`: how many sleep now.
     pub sleep_after: u8,
     pub sleepers: usize,
-    /// A pass of this substep reads the reaches and temperatures (heat, interactors): else the
+    /// A pass of this substep reads the reaches and temperatures (heat): else the
     /// grid leaves them out (`Grid::heat_terms`).
     pub heat_terms: bool,
     pub par: Parallelism,
@@ -124,6 +125,9 @@ pub struct GridInput<'a> {
 #[derive(Default)]
 pub struct Grid {
     pub(crate) cell: f32,
+    /// The map's cell (in cells) at the grid's first column and row: the grid covers the
+    /// cells that hold particles, not the whole map.
+    origin: (f32, f32),
     pub(crate) gw: usize,
     pub(crate) gh: usize,
     /// `start[c]..start[c + 1]`: the sorted indices in cell c.
@@ -136,7 +140,7 @@ pub struct Grid {
     pub(crate) skey: Vec<u32>,
     pub(crate) hot: HotLanes,
     pub(crate) cold: Vec<Cold>,
-    /// Temperature by sorted index (heat and interactor passes).
+    /// Temperature by sorted index (heat pass).
     pub(crate) temp: Vec<f32>,
     /// Whether this build filled the reaches and temperatures (`GridInput::heat_terms`); else
     /// `temp` is empty and every reach NaN.
@@ -274,12 +278,12 @@ impl Grid {
     /// The sorted-index ranges of the cells within `reach` of `p`, a row of cells each: the
     /// candidates of an interactor, whose reach may span more than one cell.
     pub fn rows_around(&self, p: Vec2, reach: f32) -> impl Iterator<Item = (usize, usize)> + '_ {
-        let inv_cell = 1.0 / self.cell;
+        let (inv_cell, (ox, oy)) = (1.0 / self.cell, self.origin);
         let (xmax, ymax) = ((self.gw - 3) as f32, (self.gh - 3) as f32);
-        let x0 = onto_grid((p.x - reach) * inv_cell, xmax) as usize + 1;
-        let x1 = onto_grid((p.x + reach) * inv_cell, xmax) as usize + 1;
-        let y0 = onto_grid((p.y - reach) * inv_cell, ymax) as usize + 1;
-        let y1 = onto_grid((p.y + reach) * inv_cell, ymax) as usize + 1;
+        let x0 = onto_grid((p.x - reach) * inv_cell - ox, xmax) as usize + 1;
+        let x1 = onto_grid((p.x + reach) * inv_cell - ox, xmax) as usize + 1;
+        let y0 = onto_grid((p.y - reach) * inv_cell - oy, ymax) as usize + 1;
+        let y1 = onto_grid((p.y + reach) * inv_cell - oy, ymax) as usize + 1;
         (y0..=y1).map(move |y| {
             let row = y * self.gw;
             (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize)
@@ -323,16 +327,27 @@ impl Grid {
     pub fn build(&mut self, p: &mut Particles, input: &GridInput) {
         let n = p.len();
         self.cell = (2.0 * input.cut_radius).max(1.0);
-        // A ring of cells that no particle is put in surrounds the map, so every particle's
-        // cell has all eight neighbours (`cell_rows`).
-        self.gw = ((input.width / self.cell).ceil() as usize).max(1) + 2;
-        self.gh = ((input.height / self.cell).ceil() as usize).max(1) + 2;
+        let inv_cell = 1.0 / self.cell;
+        // The map's cells, of which the grid covers those from the first to the last that
+        // holds a particle: the same cells, in the same order, as a grid over the whole map,
+        // without the empty rest of a level's map to count and sum on every substep.
+        let map = (
+            ((input.width * inv_cell).ceil().max(1.0) - 1.0),
+            ((input.height * inv_cell).ceil().max(1.0) - 1.0),
+        );
+        let (lo, hi) = cell_bounds(&p.pos, inv_cell, map, input.par);
+        self.origin = (lo.0 as f32, lo.1 as f32);
+        // A ring of cells that no particle is put in surrounds them, so every particle's cell
+        // has all eight neighbours (`cell_rows`).
+        self.gw = (hi.0 - lo.0) as usize + 3;
+        self.gh = (hi.1 - lo.1) as usize + 3;
         self.keys.resize(n, 0);
-        let (inv_cell, gw, gh, pos) = (1.0 / self.cell, self.gw, self.gh, &p.pos);
+        let (gw, gh, pos, (ox, oy)) = (self.gw, self.gh, &p.pos, self.origin);
         let (xmax, ymax) = ((gw - 3) as f32, (gh - 3) as f32);
         for_chunks(input.par, self.keys.as_mut_slice(), |s, out: &mut [u32]| {
             for (o, q) in out.iter_mut().zip(&pos[s..]) {
-                let (cx, cy) = (onto_grid(q.x * inv_cell, xmax), onto_grid(q.y * inv_cell, ymax));
+                // (c - o is exact: o is a whole number of cells below c.)
+                let (cx, cy) = (onto_grid(q.x * inv_cell - ox, xmax), onto_grid(q.y * inv_cell - oy, ymax));
                 *o = (cy + 1) * gw as u32 + cx + 1;
             }
         });
@@ -406,6 +421,30 @@ fn onto_grid(c: f32, max: f32) -> u32 {
     let c = if c < max { c } else { max };
     // SAFETY: 0 <= c <= max, a cell count far below 2^32.
     unsafe { c.to_int_unchecked::<u32>() }
+}
+
+/// The first and last map cell (column, row) that hold a particle, each clamped onto
+/// `0..=max` as `onto_grid` clamps a particle's cell; (0, 0) for both when there are none. Minima
+/// and maxima of whole numbers: exact in any order, the same at any thread count.
+fn cell_bounds(pos: &[Vec2], inv_cell: f32, max: (f32, f32), par: Parallelism) -> ((u32, u32), (u32, u32)) {
+    let lo = [AtomicU32::new(u32::MAX), AtomicU32::new(u32::MAX)];
+    let hi = [AtomicU32::new(0), AtomicU32::new(0)];
+    for_chunks(par, pos, |_, chunk: &[Vec2]| {
+        let (mut l, mut h) = ([u32::MAX; 2], [0u32; 2]);
+        for q in chunk {
+            let c = [onto_grid(q.x * inv_cell, max.0), onto_grid(q.y * inv_cell, max.1)];
+            for a in 0..2 {
+                (l[a], h[a]) = (l[a].min(c[a]), h[a].max(c[a]));
+            }
+        }
+        for a in 0..2 {
+            lo[a].fetch_min(l[a], Ordering::Relaxed);
+            hi[a].fetch_max(h[a], Ordering::Relaxed);
+        }
+    });
+    let [lx, ly] = lo.map(AtomicU32::into_inner);
+    let [hx, hy] = hi.map(AtomicU32::into_inner);
+    if lx > hx { ((0, 0), (0, 0)) } else { ((lx, ly), (hx, hy)) }
 }
 
 /// The grid's arrays by sorted index: `hot`, `cold`, `skey` and `temp`.

@@ -117,8 +117,7 @@ impl Interactors {
     }
 
     /// Adds this substep's contacts of every interactor.
-    pub fn record(&mut self, p: &Particles, grid: &Grid, table: &MaterialTable, dt: f32) {
-        assert!(grid.heat_terms, "the grid of a substep with interactors holds the reaches and temperatures");
+    pub fn record(&mut self, p: &Particles, grid: &Grid, table: &MaterialTable, (dt, bias_max): (f32, f32)) {
         let widest = self.max_radius(p, table);
         for (index, acc) in &mut self.list {
             let k = grid.inv[p.handles.slot_of_index(*index)] as usize;
@@ -127,7 +126,7 @@ impl Interactors {
             let mut counts = [0u32; MAX_MATERIALS];
             let at = Vec2::new(hi.x, hi.y);
             for (a, b) in grid.rows_around(at, size + grid.cut_radius().max(widest)) {
-                for ((j, c), &tj) in (a..b).zip(&grid.cold[a..b]).zip(&grid.temp[a..b]) {
+                for (j, c) in (a..b).zip(&grid.cold[a..b]) {
                     let h = grid.hot(j);
                     let other = table.get(MaterialId(c.mat));
                     let d = Vec2::new(h.x, h.y).distance(at);
@@ -144,7 +143,9 @@ impl Interactors {
                     counts[c.mat as usize] += 1;
                     let (ka, kb) = (own.conductivity, other.conductivity);
                     if ka > 0.0 && kb > 0.0 {
-                        let w = 1.0 - d / (size + h.reach);
+                        // (The grid holds reaches and temperatures on heat substeps only.)
+                        let tj = p.temperature[grid.perm[j] as usize];
+                        let w = 1.0 - d / (size + other.radius * (1.0 + bias_max));
                         acc.heat += 2.0 * ka * kb / (ka + kb) * w * (tj - own.temperature) * dt;
                     }
                 }

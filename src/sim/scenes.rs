@@ -390,7 +390,7 @@ pub fn small_level() -> Scene {
     let world = ParticleWorld::new(table(), walls, SimConfig::default(), 12_000);
     let mut s = Scene::new("small_level", world, Rect { x0: 40, y0: 40, x1: 1230, y1: 690 });
     let water = mat("water");
-    pool(&mut s.world, water, Rect { x0: 720, y0: 380, x1: 1200, y1: 690 }, 4.0, None);
+    pool(&mut s.world, water, Rect { x0: 720, y0: 410, x1: 1200, y1: 690 }, 4.0, None);
     s.emitters.push(Emitter::new(water, Vec2::new(1150.0, 160.0), Vec2::new(-40.0, 0.0), 120.0, Some(3600)));
     s.flyers.push(Flyer::ship(&mut s.world, Vec2::new(560.0, 400.0), Vec2::new(420.0, 130.0), 720));
     for (centre, ring, count, each) in [
@@ -406,32 +406,37 @@ pub fn small_level() -> Scene {
     s
 }
 
-/// The 1280 x 720 box of the reacting and heat scenes, with an ice emitter pouring from the
-/// top centre.
+/// Rigid ice pillars standing from the floor of a 1280 x 720 cave, 24 px wide and 440 tall,
+/// every 320 px: what melts in the reacting and heat scenes. (An ice emitter, as the
+/// level-scale issue first had it, piles its rigid particles onto the nozzle, where they never
+/// move: 1,600 ice particles had some 700 neighbours each within a diameter by tick 1,600, a
+/// pair cost that grows with the square of the pile.)
 fn cave_with_ice(name: &'static str, capacity: usize) -> Scene {
     let mut s = empty(name, 1280, 720, SimConfig::default(), capacity);
     let ice = mat("ice");
-    s.emitters.push(Emitter::new(ice, Vec2::new(640.0, 40.0), Vec2::new(0.0, 60.0), 60.0, None));
+    for k in 0..4 {
+        let x0 = 148 + 320 * k;
+        pool(&mut s.world, ice, Rect { x0, y0: 276, x1: x0 + 24, y1: 716 }, 4.0, None);
+    }
     s
 }
 
-/// Magma over water in a 1280 x 720 cave with an ice emitter, about 45,000 particles at
-/// spacing 4: rock and steam form where they meet, the steam rises through the magma, the ice
-/// melts on it.
+/// Magma over water in a 1280 x 720 cave with ice pillars, about 45,000 particles at
+/// spacing 4: rock and steam form where magma meets water, the pillars melt in the magma.
 pub fn reacting() -> Scene {
     let mut s = cave_with_ice("reacting", 60_000);
     let x = (s.interior.x0, s.interior.x1);
-    pool(&mut s.world, mat("water"), Rect { x0: x.0, y0: 460, x1: x.1, y1: 716 }, 4.0, None);
-    pool(&mut s.world, mat("magma"), Rect { x0: x.0, y0: 210, x1: x.1, y1: 458 }, 4.0, None);
+    pool(&mut s.world, mat("water"), Rect { x0: x.0, y0: 470, x1: x.1, y1: 716 }, 4.0, None);
+    pool(&mut s.world, mat("magma"), Rect { x0: x.0, y0: 230, x1: x.1, y1: 468 }, 4.0, None);
     s
 }
 
-/// A water pool 145 layers deep in a 1280 x 720 cave with an ice emitter (heat runs every
-/// tick), about 46,000 particles.
+/// A water pool 140 layers deep in a 1280 x 720 cave with ice pillars (heat runs every tick),
+/// about 46,000 particles.
 pub fn heat() -> Scene {
     let mut s = cave_with_ice("heat", 60_000);
     let x = (s.interior.x0, s.interior.x1);
-    pool(&mut s.world, mat("water"), Rect { x0: x.0, y0: 214, x1: x.1, y1: 716 }, 4.0, None);
+    pool(&mut s.world, mat("water"), Rect { x0: x.0, y0: 230, x1: x.1, y1: 716 }, 4.0, None);
     s
 }
 

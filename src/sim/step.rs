@@ -164,7 +164,7 @@ impl ParticleWorld {
             reorder,
             sleep_after: self.config.sleep_after,
             sleepers: self.state.sleepers,
-            heat_terms: by_reach || !self.state.interactors.is_empty(),
+            heat_terms: by_reach,
             par: self.config.parallelism,
         };
         self.grid.build(&mut self.state.particles, &input);
@@ -186,7 +186,7 @@ impl ParticleWorld {
         if !self.state.interactors.is_empty() {
             let sorted = self.state.interactors.sorted(&self.state.particles, &self.grid);
             self.contacts.interactor_pairs(&self.grid, &sorted, &params);
-            self.state.interactors.record(&self.state.particles, &self.grid, &self.table, dt);
+            self.state.interactors.record(&self.state.particles, &self.grid, &self.table, (dt, c.bias_max));
         }
     }
 
