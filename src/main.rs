@@ -93,7 +93,8 @@ enum Command {
         #[arg(long, value_delimiter = ',')]
         particles: Option<Vec<usize>>,
         /// Only these scenes (sim), e.g. `--scenes small_level,lake`: dam_break, column,
-        /// mixing, small_level, heat, reacting, lake, tanks.
+        /// mixing, small_level, heat, reacting, lake, tanks (default all; `--quick`: the first
+        /// five).
         #[arg(long, value_delimiter = ',')]
         scenes: Option<Vec<String>>,
     },
@@ -281,7 +282,11 @@ fn bench(
             if let Some(sizes) = particles {
                 opts.sizes = sizes;
             }
-            opts.scenes = scenes.unwrap_or_default();
+            // `--quick` leaves out the long runs (the reacting scene's 1,800 ticks, the lake's
+            // 30 s) unless they are named.
+            let quick_scenes = ["dam_break", "column", "mixing", "small_level", "heat"];
+            let default_scenes = if quick { quick_scenes.map(String::from).to_vec() } else { Vec::new() };
+            opts.scenes = scenes.unwrap_or(default_scenes);
             let rows = sim_bench::run(&opts);
             report(&rows, json, || sim_bench::format_table(&rows))
         }
