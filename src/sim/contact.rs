@@ -285,8 +285,8 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
     /// A sleeper with nothing awake near has no pairs to compute (with heat, it still has
     /// conductances to sum).
     #[inline(always)]
-    fn rests(&self, me: &Me<'g>) -> bool {
-        SLEEP && me.cold.asleep && !HEAT
+    fn rests(&self, me: &Me<'g>, dormant: bool) -> bool {
+        SLEEP && !HEAT && dormant && me.cold.asleep
     }
 
     /// (The grid's radius lane is `HOT_PAD` longer than its cold array.)

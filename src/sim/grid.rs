@@ -147,6 +147,13 @@ pub struct Grid {
     pub(crate) heat_terms: bool,
     /// Per cell, whether it holds an awake particle; empty while nothing sleeps.
     awake: Vec<bool>,
+    /// Per cell, on heat substeps: whether every particle in the 5x5 cells around it has one
+    /// and the same temperature (`Grid::quiet`).
+    quiet: Vec<bool>,
+    /// Per cell, the coldest and hottest temperature in it, then over the rows of five cells
+    /// around it (scratch of `mark_quiet_cells`).
+    span: Vec<(f32, f32)>,
+    span5: Vec<(f32, f32)>,
     keys: Vec<u32>,
     scratch: Reorder,
 }
@@ -225,6 +232,11 @@ fn permute<T: Copy + Send + Sync + Default>(
     });
     std::mem::swap(data, spare);
 }
+
+/// Degrees within which a block of cells counts as at one temperature (`Grid::quiet`). Exact
+/// equality left the tail of every diffusion front, differences of a millionth of a degree,
+/// exchanging: three quarters of a 46,800-particle pool 180 ticks after ice met it.
+pub const QUIET_SPAN: f32 = 0.01;
 
 /// Entries past the last particle in `Grid::hot`: NaN everywhere, so never within any cut.
 pub(super) const HOT_PAD: usize = 3;
@@ -363,6 +375,57 @@ impl Grid {
             self.reorder(p, input.par);
         }
         self.mark_awake_cells(input);
+        self.mark_quiet_cells(input);
+    }
+
+    /// Whether the particles of cell `key` are in thermal equilibrium with everything their
+    /// heat pairs reach and everything those reach (the 5x5 cells around it within
+    /// `QUIET_SPAN` of one temperature): the heat pass need not visit their pairs (heat.rs).
+    /// False off heat substeps.
+    pub fn quiet(&self, key: usize) -> bool {
+        self.quiet.get(key).copied().unwrap_or(false)
+    }
+
+    /// `quiet` of every cell, on heat substeps: each cell's temperature span, then the span of
+    /// the rows of five cells around it, then of the columns of five of those (a gather per
+    /// cell each, in parallel chunks; minima and maxima, exact in any order).
+    fn mark_quiet_cells(&mut self, input: &GridInput) {
+        if !input.heat_terms {
+            self.quiet.clear();
+            return;
+        }
+        let (gw, cells) = (self.gw, self.gw * self.gh);
+        let (start, temp) = (&self.start, &self.temp);
+        self.span.resize(cells, (0.0, 0.0));
+        for_chunks(input.par, self.span.as_mut_slice(), |s, out: &mut [(f32, f32)]| {
+            for (c, o) in (s..).zip(out.iter_mut()) {
+                let ts = &temp[start[c] as usize..start[c + 1] as usize];
+                *o = ts.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &t| (lo.min(t), hi.max(t)));
+            }
+        });
+        let widen = |spans: &[(f32, f32)], c: usize, step: usize, len: usize, at: usize| {
+            let (a, b) = (at.saturating_sub(2), (at + 2).min(len - 1));
+            (a..=b).map(|i| spans[c - at * step + i * step]).fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), (l, h)| {
+                (lo.min(l), hi.max(h))
+            })
+        };
+        let span = &self.span;
+        self.span5.resize(cells, (0.0, 0.0));
+        for_chunks(input.par, self.span5.as_mut_slice(), |s, out: &mut [(f32, f32)]| {
+            for (c, o) in (s..).zip(out.iter_mut()) {
+                *o = widen(span, c, 1, gw, c % gw);
+            }
+        });
+        let (span5, gh) = (&self.span5, self.gh);
+        self.quiet.resize(cells, false);
+        for_chunks(input.par, self.quiet.as_mut_slice(), |s, out: &mut [bool]| {
+            for (c, o) in (s..).zip(out.iter_mut()) {
+                let (lo, hi) = widen(span5, c, gw, gh, c / gw);
+                // An empty block (lo infinite) has no pairs.
+                *o = lo > hi || hi - lo <= QUIET_SPAN;
+            }
+        });
+
     }
 
     /// Which cells hold an awake particle (a gather over each cell's sorted range), while any
@@ -661,5 +724,37 @@ mod tests {
             let [up, own, down] = g.cell_rows(key).1;
             assert!(up.0 <= up.1 && own.0 <= k && k < own.1 && down.0 <= down.1);
         }
+    }
+
+    /// Heat runs only where temperatures differ: two blocks at 20 and 80 degrees side by side
+    /// are quiet away from where they meet and not within two cells of it, and a grid built
+    /// off a heat substep marks nothing.
+    #[test]
+    fn quiet_cells_lie_away_from_a_temperature_step() {
+        let mut s = scenes::heat_block();
+        s.world.step();
+        let (w, g) = (&s.world, &s.world.grid);
+        assert!(!g.quiet.is_empty(), "heat runs in this scene: its last substep marks cells");
+        // The blocks meet at x = 4 + 2 + 23 * 4 (scenes::heat_block); the rock under them is at 50.
+        let step = (s.interior.x0 as f32) + scenes::R + 23.0 * 4.0;
+        let floor = s.interior.y1 as f32 - 2.0 * scenes::ROW - scenes::R;
+        let (mut far, mut near) = ((0, 0), (0, 0));
+        for k in 0..g.len() {
+            let p = w.state.particles.pos[g.perm[k] as usize];
+            if p.y > floor - 2.0 * g.cell {
+                continue;
+            }
+            let quiet = g.quiet(g.skey[k] as usize) as usize;
+            if (p.x - step).abs() > 3.0 * g.cell && (p.x - step).abs() < 60.0 {
+                far = (far.0 + quiet, far.1 + 1);
+            } else if (p.x - step).abs() < g.cell {
+                near = (near.0 + quiet, near.1 + 1);
+            }
+        }
+        assert!(far.1 > 50 && far.0 == far.1, "quiet away from the step: {far:?}");
+        assert!(near.1 > 10 && near.0 == 0, "none quiet at the step: {near:?}");
+        let mut cold = scenes::dam_break(2000);
+        cold.world.step();
+        assert!(cold.world.grid.quiet.is_empty() && !cold.world.grid.quiet(0));
     }
 }

@@ -39,9 +39,10 @@ pub trait PairKernel: Sync {
     fn me(&self, hot: &HotView, k: usize) -> Self::Me;
     /// What the distance test reads of `me`.
     fn hot<'m>(&self, me: &'m Self::Me) -> &'m Hot;
-    /// `me` needs no pairs when no awake particle is near (a sleeper, for the contact stage:
-    /// sleep.rs); its sum then stays empty.
-    fn rests(&self, me: &Self::Me) -> bool;
+    /// `me` needs no pairs, its sum then staying empty: for the contact stage a sleeper with
+    /// nothing awake near (`dormant`: no awake particle in its 3x3 cells; sleep.rs), for the
+    /// heat stage a particle in thermal equilibrium with all it reaches (`Grid::quiet`).
+    fn rests(&self, me: &Self::Me, dormant: bool) -> bool;
     /// The pair of `me` with the near candidate of sorted index `j` (the pair's geometry
     /// given); `None` if they do not interact.
     ///
@@ -237,8 +238,8 @@ fn visit_particle<K: PairKernel, const INSIDE: bool>(
     sums: &mut [K::Acc],
 ) {
     let me = kernel.me(hot, k);
-    if cell.dormant && kernel.rests(&me) {
-        // Nothing awake within reach: no particle paired with `k` either.
+    if kernel.rests(&me, cell.dormant) {
+        // Nothing within reach that its pairs would change.
         return;
     }
     let me = (&me, &Probe::new(kernel.hot(&me), K::BY_REACH));
@@ -306,7 +307,7 @@ mod tests {
         fn hot<'m>(&self, me: &'m Hot) -> &'m Hot {
             me
         }
-        fn rests(&self, _: &Hot) -> bool {
+        fn rests(&self, _: &Hot, _: bool) -> bool {
             false
         }
         unsafe fn pair(&self, _: &Hot, _: usize, _: PairGeometry) -> Option<()> {

@@ -60,6 +60,8 @@ struct Exchange<'g> {
 /// A particle as the exchange kernel sees it.
 struct Me<'g> {
     hot: Hot,
+    /// In thermal equilibrium with all it reaches and all they reach (`Grid::quiet`).
+    quiet: bool,
     temp: f32,
     scale: f32,
     kappa: &'g [f32; MAX_MATERIALS],
@@ -79,6 +81,7 @@ impl<'g> PairKernel for Exchange<'g> {
         let g = self.grid;
         Me {
             hot: hot.get(k),
+            quiet: g.quiet(g.skey[k] as usize),
             temp: g.temp[k],
             scale: self.scale[k],
             kappa: &self.kappa[g.cold[k].mat as usize],
@@ -90,10 +93,13 @@ impl<'g> PairKernel for Exchange<'g> {
         &me.hot
     }
 
-    /// Sleepers exchange heat like everyone else.
+    /// Sleepers exchange heat like everyone else; a particle in equilibrium with everything
+    /// within two cells (`Grid::quiet`) skips the pairs it visits: each pair is still computed
+    /// for both sides or for neither, so heat is kept, and what is left out is a difference
+    /// under `QUIET_SPAN`.
     #[inline(always)]
-    fn rests(&self, _: &Me<'g>) -> bool {
-        false
+    fn rests(&self, me: &Me<'g>, _: bool) -> bool {
+        me.quiet
     }
 
     #[inline(always)]
