@@ -51,7 +51,8 @@ fn the_small_level_hashes_the_same_at_1_2_and_3_threads() {
                     hashes.push(s.world.state_hash());
                 }
             }
-            let touched: u32 = s.flyers[0].handles.iter().map(|h| s.world.contacts(*h).touched.len() as u32).sum();
+            let touched: u32 =
+                s.flyers[0].handles.iter().map(|h| s.world.contacts(*h).touched.len() as u32).sum();
             (hashes, s.world.len(), touched)
         })
     };
@@ -68,7 +69,8 @@ fn the_small_level_hashes_the_same_at_1_2_and_3_threads() {
 fn the_reacting_scene_forms_rock_where_magma_meets_water() {
     let mut s = scenes::reacting();
     let (rock, magma, water, ice) = (mat("rock"), mat("magma"), mat("water"), mat("ice"));
-    let count = |w: &magmaflow::sim::ParticleWorld, m: magmaflow::sim::MaterialId| w.count_by_material()[m.index()];
+    let count =
+        |w: &magmaflow::sim::ParticleWorld, m: magmaflow::sim::MaterialId| w.count_by_material()[m.index()];
     let ice0 = count(&s.world, ice);
     for _ in 0..120 {
         s.step();
@@ -77,7 +79,8 @@ fn the_reacting_scene_forms_rock_where_magma_meets_water() {
     assert!(count(w, rock) > 500, "{} rock particles", count(w, rock));
     assert!(count(w, ice) < ice0, "no ice melted: {} of {ice0}", count(w, ice));
     let mean_y = |m: magmaflow::sim::MaterialId| {
-        let ys: Vec<f32> = (0..w.len()).filter(|&i| w.material_ids()[i] == m).map(|i| w.positions()[i].y).collect();
+        let ys: Vec<f32> =
+            (0..w.len()).filter(|&i| w.material_ids()[i] == m).map(|i| w.positions()[i].y).collect();
         ys.iter().sum::<f32>() / ys.len().max(1) as f32
     };
     // Rock forms around the boundary the pools started from (y = 470; the magma, heavier,

@@ -175,7 +175,9 @@ fn level_scale(opts: &BenchOpts, threads: usize) -> Vec<SimBenchRow> {
 
 /// `count` consecutive windows of `ticks` ticks from the start, one row each.
 fn windows(mut s: Scene, threads: usize, count: usize, ticks: usize) -> Vec<SimBenchRow> {
-    (0..count).map(|k| timed(&mut s, threads, ticks, format!("ticks {}-{}", k * ticks, (k + 1) * ticks))).collect()
+    (0..count)
+        .map(|k| timed(&mut s, threads, ticks, format!("ticks {}-{}", k * ticks, (k + 1) * ticks)))
+        .collect()
 }
 
 /// The lake left alone: its awake cost over the first second, then how much of it sleeps, what

@@ -375,7 +375,12 @@ impl Contacts {
         }
     }
 
-    fn pairs_of<const TOUCHED: bool, const SLEEP: bool>(&mut self, grid: &Grid, interactors: &[usize], law: Law) {
+    fn pairs_of<const TOUCHED: bool, const SLEEP: bool>(
+        &mut self,
+        grid: &Grid,
+        interactors: &[usize],
+        law: Law,
+    ) {
         for &k in interactors {
             let (hk, size) = (grid.hot(k), grid.cold[k].core);
             let at = Vec2::new(hk.x, hk.y);
@@ -385,14 +390,21 @@ impl Contacts {
                     let (delta, cut) = (Vec2::new(hj.x, hj.y) - at, hj.radius + size);
                     let d = delta.length();
                     // Other interactors' radius is NaN: never near.
-                    if !(d < cut) {
+                    let near = d < cut;
+                    if !near {
                         continue;
                     }
                     let cold = grid.cold[j];
-                    let me = Me { index: j as u32, hot: hj, cold, row: &self.pairs[cold.mat as usize % MAX_MATERIALS] };
+                    let me = Me {
+                        index: j as u32,
+                        hot: hj,
+                        cold,
+                        row: &self.pairs[cold.mat as usize % MAX_MATERIALS],
+                    };
                     let geo = PairGeometry { d, n: delta / d, cut };
                     // SAFETY: k is a sorted index of the grid (`Interactors::sorted`).
-                    let hit = unsafe { pair::<false, SLEEP>(&me, law, k, geo, (&grid.hot.radius, &grid.cold)) };
+                    let hit =
+                        unsafe { pair::<false, SLEEP>(&me, law, k, geo, (&grid.hot.radius, &grid.cold)) };
                     if let Some(hit) = hit {
                         add::<false, TOUCHED, SLEEP>(&mut self.sums[j], &hit, hit.to_me, hit.other_mat);
                     }

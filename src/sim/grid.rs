@@ -106,8 +106,10 @@ pub struct GridInput<'a> {
     pub width: f32,
     pub height: f32,
     /// Half the cell size: the largest cut radius of this substep's pair tests (the largest
-    /// `reach` on a heat substep, else the largest contact radius, `largest_contact_radius`).
+    /// `reach` on a heat substep, else the largest contact radius, `contact_extent`).
     pub cut_radius: f32,
+    /// Where the particles lie (`bounds`, `contact_extent`).
+    pub bounds: Bounds,
     pub bias_max: f32,
     /// Where interactors are within their per-tick move (0..1].
     pub interactor_t: f32,
@@ -241,13 +243,78 @@ pub const QUIET_SPAN: f32 = 0.01;
 /// Entries past the last particle in `Grid::hot`: NaN everywhere, so never within any cut.
 pub(super) const HOT_PAD: usize = 3;
 
+/// Where the particles lie (px): the smallest and largest x and y of their positions (NaN
+/// ones left out; `lo > hi` when there are none).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    pub lo: Vec2,
+    pub hi: Vec2,
+}
+
+/// A float's bits in an order that is the float order (for the atomic minima and maxima of
+/// `Extent`).
+fn ordered(x: f32) -> u32 {
+    let b = x.to_bits();
+    if b >> 31 == 1 { !b } else { b | 1 << 31 }
+}
+
+fn unordered(b: u32) -> f32 {
+    f32::from_bits(if b >> 31 == 1 { b & !(1 << 31) } else { !b })
+}
+
+/// The bounds and largest contact radius as they are gathered: per chunk, then met in atomics
+/// (minima and maxima are exact in any order, so the result does not depend on the thread
+/// count).
+struct Extent {
+    lo: [AtomicU32; 2],
+    hi: [AtomicU32; 2],
+    radius: AtomicU32,
+}
+
+impl Extent {
+    fn new() -> Extent {
+        let (lo, hi) = (ordered(f32::INFINITY), ordered(f32::NEG_INFINITY));
+        Extent {
+            lo: [AtomicU32::new(lo), AtomicU32::new(lo)],
+            hi: [AtomicU32::new(hi), AtomicU32::new(hi)],
+            radius: AtomicU32::new(0),
+        }
+    }
+
+    /// Meets one chunk's positions (plain comparisons: a NaN is never kept).
+    fn add(&self, pos: &[Vec2]) {
+        let (mut lo, mut hi) = (Vec2::INFINITY, Vec2::NEG_INFINITY);
+        for q in pos {
+            lo = Vec2::new(if q.x < lo.x { q.x } else { lo.x }, if q.y < lo.y { q.y } else { lo.y });
+            hi = Vec2::new(if q.x > hi.x { q.x } else { hi.x }, if q.y > hi.y { q.y } else { hi.y });
+        }
+        for (a, (l, h)) in [(lo.x, hi.x), (lo.y, hi.y)].into_iter().enumerate() {
+            self.lo[a].fetch_min(ordered(l), Ordering::Relaxed);
+            self.hi[a].fetch_max(ordered(h), Ordering::Relaxed);
+        }
+    }
+
+    fn bounds(&self) -> Bounds {
+        let get = |a: &[AtomicU32; 2]| {
+            Vec2::new(unordered(a[0].load(Ordering::Relaxed)), unordered(a[1].load(Ordering::Relaxed)))
+        };
+        Bounds { lo: get(&self.lo), hi: get(&self.hi) }
+    }
+}
+
+/// The particles' bounds (for the grid's cells, on substeps whose cell size is known).
+pub fn bounds(p: &Particles, par: Parallelism) -> Bounds {
+    let extent = Extent::new();
+    for_chunks(par, p.pos.as_slice(), |_, pos: &[Vec2]| extent.add(pos));
+    extent.bounds()
+}
+
 /// The largest contact radius (material radius + bias) of any particle that is not an
-/// interactor (those size themselves through their own list). On a substep without heat the
-/// pair tests cut at the sum of contact radii, and the bias of a liquid rarely nears its cap,
-/// so cells sized by this instead of the largest possible reach hold fewer candidates that
-/// cannot touch. A maximum is exact in any order: the chunks meet in one atomic (positive
-/// floats order as their bits do), so the result does not depend on the thread count.
-pub fn largest_contact_radius(p: &Particles, table: &MaterialTable, par: Parallelism) -> f32 {
+/// interactor (those have a pass of their own), and the particles' bounds, in one pass. On a
+/// substep without heat the pair tests cut at the sum of contact radii, and the bias of a
+/// liquid rarely nears its cap, so cells sized by this instead of the largest possible reach
+/// hold fewer candidates that cannot touch.
+pub fn contact_extent(p: &Particles, table: &MaterialTable, par: Parallelism) -> (f32, Bounds) {
     // Interactors' radius is minus infinity here: with any bias they never count.
     let mut radius = [f32::NEG_INFINITY; MAX_MATERIALS];
     for (id, m) in table.iter() {
@@ -255,17 +322,20 @@ pub fn largest_contact_radius(p: &Particles, table: &MaterialTable, par: Paralle
             radius[id.index()] = m.radius;
         }
     }
-    let best = AtomicU32::new(0);
-    for_chunks(par, (p.material.as_slice(), p.bias.as_slice()), |_, (mats, bias): (&[_], &[f32])| {
+    let extent = Extent::new();
+    let data = (p.material.as_slice(), (p.bias.as_slice(), p.pos.as_slice()));
+    for_chunks(par, data, |_, (mats, (bias, pos)): (&[_], (&[f32], &[Vec2]))| {
         let mut top = 0.0f32;
         for (m, &b) in mats.iter().zip(&bias[..mats.len()]) {
             let r = radius[m.index() % MAX_MATERIALS] + b;
             // A plain comparison: no NaN rules needed (a NaN bias is never the largest).
             top = if r > top { r } else { top };
         }
-        best.fetch_max(top.to_bits(), Ordering::Relaxed);
+        // (Positive floats order as their bits do.)
+        extent.radius.fetch_max(top.to_bits(), Ordering::Relaxed);
+        extent.add(pos);
     });
-    f32::from_bits(best.into_inner())
+    (f32::from_bits(extent.radius.load(Ordering::Relaxed)), extent.bounds())
 }
 
 impl Grid {
@@ -347,7 +417,7 @@ impl Grid {
             ((input.width * inv_cell).ceil().max(1.0) - 1.0),
             ((input.height * inv_cell).ceil().max(1.0) - 1.0),
         );
-        let (lo, hi) = cell_bounds(&p.pos, inv_cell, map, input.par);
+        let (lo, hi) = cell_bounds(input.bounds, inv_cell, map);
         self.origin = (lo.0 as f32, lo.1 as f32);
         // A ring of cells that no particle is put in surrounds them, so every particle's cell
         // has all eight neighbours (`cell_rows`).
@@ -400,14 +470,15 @@ impl Grid {
         for_chunks(input.par, self.span.as_mut_slice(), |s, out: &mut [(f32, f32)]| {
             for (c, o) in (s..).zip(out.iter_mut()) {
                 let ts = &temp[start[c] as usize..start[c + 1] as usize];
-                *o = ts.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &t| (lo.min(t), hi.max(t)));
+                *o =
+                    ts.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &t| (lo.min(t), hi.max(t)));
             }
         });
         let widen = |spans: &[(f32, f32)], c: usize, step: usize, len: usize, at: usize| {
             let (a, b) = (at.saturating_sub(2), (at + 2).min(len - 1));
-            (a..=b).map(|i| spans[c - at * step + i * step]).fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), (l, h)| {
-                (lo.min(l), hi.max(h))
-            })
+            (a..=b)
+                .map(|i| spans[c - at * step + i * step])
+                .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), (l, h)| (lo.min(l), hi.max(h)))
         };
         let span = &self.span;
         self.span5.resize(cells, (0.0, 0.0));
@@ -425,7 +496,6 @@ impl Grid {
                 *o = lo > hi || hi - lo <= QUIET_SPAN;
             }
         });
-
     }
 
     /// Which cells hold an awake particle (a gather over each cell's sorted range), while any
@@ -486,28 +556,15 @@ fn onto_grid(c: f32, max: f32) -> u32 {
     unsafe { c.to_int_unchecked::<u32>() }
 }
 
-/// The first and last map cell (column, row) that hold a particle, each clamped onto
-/// `0..=max` as `onto_grid` clamps a particle's cell; (0, 0) for both when there are none. Minima
-/// and maxima of whole numbers: exact in any order, the same at any thread count.
-fn cell_bounds(pos: &[Vec2], inv_cell: f32, max: (f32, f32), par: Parallelism) -> ((u32, u32), (u32, u32)) {
-    let lo = [AtomicU32::new(u32::MAX), AtomicU32::new(u32::MAX)];
-    let hi = [AtomicU32::new(0), AtomicU32::new(0)];
-    for_chunks(par, pos, |_, chunk: &[Vec2]| {
-        let (mut l, mut h) = ([u32::MAX; 2], [0u32; 2]);
-        for q in chunk {
-            let c = [onto_grid(q.x * inv_cell, max.0), onto_grid(q.y * inv_cell, max.1)];
-            for a in 0..2 {
-                (l[a], h[a]) = (l[a].min(c[a]), h[a].max(c[a]));
-            }
-        }
-        for a in 0..2 {
-            lo[a].fetch_min(l[a], Ordering::Relaxed);
-            hi[a].fetch_max(h[a], Ordering::Relaxed);
-        }
-    });
-    let [lx, ly] = lo.map(AtomicU32::into_inner);
-    let [hx, hy] = hi.map(AtomicU32::into_inner);
-    if lx > hx { ((0, 0), (0, 0)) } else { ((lx, ly), (hx, hy)) }
+/// The first and last map cell (column, row) that hold a particle of `b`, each clamped onto
+/// `0..=max` as `onto_grid` clamps a particle's cell (which is monotonic: the cells of the
+/// bounds bound the cells); (0, 0) for both when there are none.
+fn cell_bounds(b: Bounds, inv_cell: f32, max: (f32, f32)) -> ((u32, u32), (u32, u32)) {
+    if !(b.lo.x <= b.hi.x && b.lo.y <= b.hi.y) {
+        return ((0, 0), (0, 0));
+    }
+    let cell = |q: Vec2| (onto_grid(q.x * inv_cell, max.0), onto_grid(q.y * inv_cell, max.1));
+    (cell(b.lo), cell(b.hi))
 }
 
 /// The grid's arrays by sorted index: `hot`, `cold`, `skey` and `temp`.
@@ -651,7 +708,7 @@ mod tests {
     use crate::sim::scenes;
 
     #[test]
-    fn largest_contact_radius_is_the_largest_over_the_particles_at_any_chunking() {
+    fn contact_extent_is_the_largest_radius_and_the_bounds_at_any_chunking() {
         let mut s = scenes::mixing(3000);
         // An interactor far larger than any particle (its size is its bias): not counted.
         s.world.spawn_interactor(glam::vec2(40.0, 40.0), 12.0).expect("room for the interactor");
@@ -670,7 +727,12 @@ mod tests {
         assert!(want > 0.0);
         for par in [Parallelism::Serial, Parallelism::Rayon { chunk: 7 }, Parallelism::Rayon { chunk: 1024 }]
         {
-            assert_eq!(largest_contact_radius(p, table, par).to_bits(), want.to_bits(), "{par:?}");
+            let (radius, b) = contact_extent(p, table, par);
+            assert_eq!(radius.to_bits(), want.to_bits(), "{par:?}");
+            let lo = p.pos.iter().fold(Vec2::INFINITY, |m, q| m.min(*q));
+            let hi = p.pos.iter().fold(Vec2::NEG_INFINITY, |m, q| m.max(*q));
+            assert_eq!(b, Bounds { lo, hi }, "{par:?}");
+            assert_eq!(bounds(p, par), b, "{par:?}");
         }
     }
 

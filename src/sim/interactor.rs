@@ -137,7 +137,8 @@ impl Interactors {
                         }
                         continue;
                     }
-                    if !(d < size + h.radius) {
+                    let touching = d < size + h.radius;
+                    if !touching {
                         continue;
                     }
                     counts[c.mat as usize] += 1;

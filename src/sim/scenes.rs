@@ -4,8 +4,8 @@
 //! the world with the interior it lives in. All use the shipped `assets/materials.ron`.
 
 use super::config::SimConfig;
-use super::material::{MaterialId, MaterialTable};
 use super::emitter::Emitter;
+use super::material::{MaterialId, MaterialTable};
 use super::store::Handle;
 use super::world::ParticleWorld;
 use crate::field::{Rect, WallMap};
@@ -333,7 +333,13 @@ pub fn melt_block() -> Scene {
 
 /// Spawns a hex lattice `spacing` apart over `rect` (px), every point at least a radius clear of
 /// the walls (a level's pool, poured into the cave as it is). Returns how many.
-pub fn pool(w: &mut ParticleWorld, m: MaterialId, rect: Rect, spacing: f32, temperature: Option<f32>) -> usize {
+pub fn pool(
+    w: &mut ParticleWorld,
+    m: MaterialId,
+    rect: Rect,
+    spacing: f32,
+    temperature: Option<f32>,
+) -> usize {
     let t = temperature.unwrap_or(w.table().get(m).temperature);
     let row = spacing * 0.866_025_4;
     let mut n = 0;
@@ -446,7 +452,8 @@ pub fn lake() -> Scene {
     let (layers, width) = (150, 308);
     let inner_w = hex_width(width).ceil() as u32;
     let inner_h = (layers as f32 * ROW) as u32 + 80;
-    let mut s = empty("lake", inner_w + 2 * WALL, inner_h + 2 * WALL, SimConfig::default(), layers * width + 64);
+    let mut s =
+        empty("lake", inner_w + 2 * WALL, inner_h + 2 * WALL, SimConfig::default(), layers * width + 64);
     let (x0, fy) = (s.interior.x0 as f32 + R, floor_y(s.interior));
     hex_block(&mut s.world, mat("water"), x0, fy, width, layers, None);
     s.rest_height = Some(rest_height(layers));

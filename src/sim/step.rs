@@ -138,14 +138,16 @@ impl ParticleWorld {
     /// The grid of a substep; `by_reach`: its pairs are tested by reach (heat), else by contact
     /// radius, which allows smaller cells.
     pub(super) fn grid_pass(&mut self, substep: u32, substeps: u32, reorder: bool, by_reach: bool) {
-        let bias_max = self.config.bias_max;
-        let fluid = if by_reach {
-            self.present()
+        let (bias_max, par) = (self.config.bias_max, self.config.parallelism);
+        let (fluid, bounds) = if by_reach {
+            let reach = self
+                .present()
                 .filter(|m| m.phase != Phase::Interactor)
                 .map(|m| m.radius * (1.0 + bias_max))
-                .fold(0.0, f32::max)
+                .fold(0.0, f32::max);
+            (reach, grid::bounds(&self.state.particles, par))
         } else {
-            grid::largest_contact_radius(&self.state.particles, &self.table, self.config.parallelism)
+            grid::contact_extent(&self.state.particles, &self.table, par)
         };
         let input = GridInput {
             table: &self.table,
@@ -153,6 +155,7 @@ impl ParticleWorld {
             height: self.state.walls.height() as f32,
             // Interactors have a pass of their own (contact.rs): the cells fit the rest, unless
             // nothing else is there.
+            bounds,
             cut_radius: if fluid > 0.0 {
                 fluid
             } else {

@@ -198,13 +198,20 @@ impl ParticleWorld {
     /// A ring of `count` interactors of `radius` on a circle of `ring` around `centre`, plus one
     /// at the centre, so particles cannot slip between them into the hull: their offsets from
     /// the centre and the handles of those that fit.
-    pub fn spawn_ring(&mut self, centre: Vec2, ring: f32, count: usize, radius: f32) -> (Vec<Vec2>, Vec<Handle>) {
+    pub fn spawn_ring(
+        &mut self,
+        centre: Vec2,
+        ring: f32,
+        count: usize,
+        radius: f32,
+    ) -> (Vec<Vec2>, Vec<Handle>) {
         let mut offsets = vec![Vec2::ZERO];
         offsets.extend((0..count).map(|i| {
             let a = i as f32 / count as f32 * std::f32::consts::TAU;
             Vec2::new(libm::cosf(a), libm::sinf(a)) * ring
         }));
-        let handles = offsets.iter().filter_map(|o| self.spawn_interactor(centre + *o, radius).ok()).collect();
+        let handles =
+            offsets.iter().filter_map(|o| self.spawn_interactor(centre + *o, radius).ok()).collect();
         (offsets, handles)
     }
 
