@@ -199,7 +199,7 @@ fn materials() -> Option<MaterialTable> {
 /// when it is bad.
 fn load_level(path: &Path) -> Option<(Level, MaterialTable)> {
     let table = materials()?;
-    match Level::load(path, &table.names()) {
+    match Level::load(path, &table) {
         Ok(level) => Some((level, table)),
         Err(errors) => {
             eprintln!("{errors}");

@@ -17,7 +17,7 @@ fn box_level(pools: &str, ship: (f32, f32)) -> Game {
           ship_start: ({}, {}), pools: [{pools}])",
         ship.0, ship.1
     );
-    let level = Level::parse(&text, "box.ron", &common::material_names()).expect("test level is valid");
+    let level = Level::parse(&text, "box.ron", &common::materials()).expect("test level is valid");
     Game::new(&level, common::materials())
 }
 

@@ -17,7 +17,7 @@ fn level(ship: (f32, f32), entities: &str, pools: &str) -> Game {
           ship_start: ({}, {}), pools: [{pools}], entities: [{entities}])",
         ship.0, ship.1
     );
-    let level = Level::parse(&text, "box.ron", &common::material_names()).expect("the test level is valid");
+    let level = Level::parse(&text, "box.ron", &common::materials()).expect("the test level is valid");
     Game::new(&level, common::materials())
 }
 
@@ -181,7 +181,7 @@ fn a_missile_fired_at_a_1px_wall_explodes_on_it_and_does_not_pass_through() {
         walls: [Carve(points: [(8, 8), (232, 8), (232, 192), (8, 192)]),
                 Solid(points: [(150, 8), (151, 8), (151, 192), (150, 192)])],
         ship_start: (60, 100), entities: [Exit(pos: (200, 40))])";
-    let level = Level::parse(text, "wall.ron", &common::material_names()).unwrap();
+    let level = Level::parse(text, "wall.ron", &common::materials()).unwrap();
     assert!(level.walls.is_wall(150, 100) && !level.walls.is_wall(151, 100), "the wall is one pixel wide");
     let mut game = Game::new(&level, common::materials());
     let (booms, furthest) = shoot(&mut game, 60, fire_right());
@@ -204,7 +204,7 @@ fn missiles_pass_through_water_but_magma_slows_them_to_a_stop() {
                       Solid(points: [(90, 121), (210, 121), (210, 192), (90, 192)])],
               ship_start: (60, 100), pools: [{pools}], entities: [Exit(pos: (40, 40))])"
         );
-        let level = Level::parse(&text, "pool.ron", &common::material_names()).unwrap();
+        let level = Level::parse(&text, "pool.ron", &common::materials()).unwrap();
         let mut game = Game::new(&level, common::materials());
         let fire_once = [fire_right()]
             .into_iter()

@@ -135,7 +135,7 @@ fn snapshot_bytes() -> (Game, &'static Vec<u8>) {
         emitters: [(material: "water", pos: (70, 10), velocity: (0, 30), rate: 30.0)],
         entities: [Survivor(pos: (60, 56)), Gem(pos: (86, 48)), Checkpoint(pos: (20, 44)),
                    Exit(pos: (10, 10))])"#;
-    let level = magmaflow::level::Level::parse(text, "small.ron", &common::material_names()).unwrap();
+    let level = magmaflow::level::Level::parse(text, "small.ron", &common::materials()).unwrap();
     let game = Game::new(&level, common::materials());
     let bytes = BYTES.get_or_init(|| {
         let mut g = Game::new(&level, common::materials());

@@ -38,7 +38,7 @@ fn busy_level() -> Game {
         pools: [(material: "water", shape: Rect(min: (10, 150), max: (200, 190)), spacing: 4.0),
                 (material: "ice", shape: Rect(min: (60, 130), max: (110, 146)), spacing: 4.0),
                 (material: "explosive", shape: Rect(min: (250, 40), max: (270, 56)), spacing: 4.0)])"#;
-    let level = Level::parse(text, "busy.ron", &common::material_names()).expect("the test level is valid");
+    let level = Level::parse(text, "busy.ron", &common::materials()).expect("the test level is valid");
     Game::new(&level, common::materials())
 }
 

@@ -15,6 +15,7 @@ pub use raster::{lattice_points, rasterise_walls};
 pub use schema::{Base, Emitter, EntitySpec, LEVEL_VERSION, LevelFile, Pool, Shape, WallShape};
 
 use crate::field::WallMap;
+use crate::sim::MaterialTable;
 use error::Problems;
 
 /// A level that passed validation, with its wall bitmap.
@@ -29,9 +30,8 @@ pub struct Level {
 }
 
 impl Level {
-    /// Parses and validates `text`; `source` names it in errors, `materials` are the known
-    /// material names.
-    pub fn parse(text: &str, source: &str, materials: &[String]) -> Result<Level, LevelErrors> {
+    /// Parses and validates `text` against the material table; `source` names it in errors.
+    pub fn parse(text: &str, source: &str, materials: &MaterialTable) -> Result<Level, LevelErrors> {
         let locations = locate(text);
         let mut problems = Problems::new(source, &locations);
         let file: LevelFile = match ron::Options::default().from_str(text) {
@@ -61,7 +61,7 @@ impl Level {
     }
 
     /// Reads and parses a level file.
-    pub fn load(path: &Path, materials: &[String]) -> Result<Level, LevelErrors> {
+    pub fn load(path: &Path, materials: &MaterialTable) -> Result<Level, LevelErrors> {
         let source = path.display().to_string();
         match std::fs::read_to_string(path) {
             Ok(text) => Level::parse(&text, &source, materials),

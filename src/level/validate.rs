@@ -4,6 +4,7 @@
 
 use super::error::Problems;
 use super::schema::{EntitySpec, LEVEL_VERSION, LevelFile, Shape};
+use crate::sim::MaterialTable;
 
 /// Smallest and largest map side accepted (the wall field refuses anything larger).
 pub const MIN_SIDE: u32 = 16;
@@ -13,14 +14,16 @@ pub const MIN_SPACING: f32 = 1.0;
 /// An emitter faster than this would flood any level within a second.
 pub const MAX_EMITTER_RATE: f32 = 10_000.0;
 
-/// Checks `level`; `materials` are the names the material table knows.
-pub fn validate(level: &LevelFile, materials: &[String], problems: &mut Problems) {
-    if !(1..=LEVEL_VERSION).contains(&level.version) {
+/// Checks `level` against the material table.
+pub fn validate(level: &LevelFile, table: &MaterialTable, problems: &mut Problems) {
+    let supported = (1..=LEVEL_VERSION).contains(&level.version);
+    if !supported {
         problems.push(
             "version",
             format!("unsupported version {} (this build reads 1 to {LEVEL_VERSION})", level.version),
         );
     }
+    let materials = &table.names();
     let (w, h) = level.size;
     for (i, side) in [w, h].into_iter().enumerate() {
         if !(MIN_SIDE..=MAX_SIDE).contains(&side) {
@@ -46,6 +49,12 @@ pub fn validate(level: &LevelFile, materials: &[String], problems: &mut Problems
     for (i, emitter) in level.emitters.iter().enumerate() {
         let path = format!("emitters[{i}]");
         check_material(&format!("{path}.material"), &emitter.material, materials, problems);
+        if table.id(&emitter.material).is_some_and(|id| table.get(id).rigid) {
+            problems.push(
+                &format!("{path}.material"),
+                format!("{} is rigid: its particles would never leave the nozzle", emitter.material),
+            );
+        }
         check_point(&format!("{path}.pos"), emitter.pos, map, problems);
         check_finite(&format!("{path}.velocity"), emitter.velocity, problems);
         if !(emitter.rate.is_finite() && (0.0..=MAX_EMITTER_RATE).contains(&emitter.rate)) {
@@ -58,7 +67,10 @@ pub fn validate(level: &LevelFile, materials: &[String], problems: &mut Problems
             problems.push(&format!("{path}.stop_tick"), "stop_tick is before start_tick".to_string());
         }
     }
-    check_entities(level, map, problems);
+    // The rules of a version this build does not read would only add noise.
+    if supported {
+        check_entities(level, map, problems);
+    }
 }
 
 /// Format 2's entities: inside the map, and a goal that can be reached (an exit).

@@ -57,7 +57,7 @@ pub fn open(
             )
         })?,
     };
-    let level = Level::load(&level_path, &materials.names())
+    let level = Level::load(&level_path, materials)
         .map_err(|e| ReplayError::whole(&file, format!("its level does not load:\n{e}")))?;
     let mut problems = Vec::new();
     let h = &replay.header;

@@ -17,13 +17,9 @@ pub fn materials() -> MaterialTable {
     MaterialTable::shipped().expect("assets/materials.ron is valid")
 }
 
-pub fn material_names() -> Vec<String> {
-    materials().names()
-}
-
 pub fn shipped_level(name: &str) -> Level {
     let path = repo_path(&format!("levels/{name}"));
-    match Level::load(&path, &material_names()) {
+    match Level::load(&path, &materials()) {
         Ok(level) => level,
         Err(e) => panic!("shipped level {name} does not load:\n{e}"),
     }
