@@ -319,3 +319,33 @@ fn every_shipped_phase_is_present_in_the_mixing_scene() {
     }
     assert!(s.world.count_by_material().iter().all(|&c| c > 0), "every material present");
 }
+
+/// A particle whose temperature stops being finite (set from outside), where two blocks at 20
+/// and 80 degrees meet and heat flows, is removed and counted at the end of the next tick;
+/// nothing of it reaches a neighbour.
+#[test]
+fn a_non_finite_particle_is_removed_and_counted_without_spreading() {
+    let mut s = scenes::heat_block();
+    for _ in 0..30 {
+        s.world.step();
+    }
+    let n = s.world.len();
+    // The water particle nearest the middle of the boundary between the blocks.
+    let at = Vec2::new(s.interior.x0 as f32 + R + 23.0 * 4.0, s.interior.y1 as f32 - 30.0);
+    let water = mat("water");
+    let slot = (0..n)
+        .filter(|&i| s.world.material_ids()[i] == water)
+        .min_by(|&a, &b| s.world.positions()[a].distance(at).total_cmp(&s.world.positions()[b].distance(at)))
+        .expect("water in the scene");
+    let h = s.world.handle_at(slot).expect("a live slot");
+    assert!(s.world.set_temperature(h, f32::NAN));
+    assert_eq!(s.world.nonfinite_count(), 2, "one particle poisoned: its enthalpy and temperature");
+    for _ in 0..60 {
+        s.world.step();
+        assert_eq!(s.world.nonfinite_count(), 0, "tick {}: a non-finite value spread or stayed", s.world.tick());
+    }
+    assert_eq!(s.world.removed_nonfinite(), 1);
+    assert_eq!(s.world.len(), n - 1);
+    let (lo, hi) = s.world.temperature_range();
+    assert!(lo.is_finite() && hi.is_finite() && hi <= 80.0 + 1e-3, "temperatures {lo}..{hi}");
+}

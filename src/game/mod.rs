@@ -227,6 +227,7 @@ impl Game {
             state_hash: format!("{:016x}", self.state_hash()),
             particles: ParticleStats::of(self.particles()),
             nonfinite: self.nonfinite(),
+            removed_nonfinite: self.particles().removed_nonfinite(),
             ship: self.ship().map(|s| [s.pos.x, s.pos.y]),
             ship_heat: self.ship_heat(),
             refused_spawns: self.particles().refused_spawns(),

@@ -14,6 +14,8 @@ pub struct Stats {
     pub state_hash: String,
     pub particles: ParticleStats,
     pub nonfinite: u64,
+    /// Particles the world removed because a value of theirs stopped being finite.
+    pub removed_nonfinite: u64,
     pub ship: Option<[f32; 2]>,
     pub ship_heat: f32,
     pub refused_spawns: u64,

@@ -2,8 +2,31 @@
 //! particles off the end and overwrite deleted ones as they are found). Handles of moved
 //! particles are repointed, handles of deleted ones go stale (their generation moves on).
 
+use super::config::Parallelism;
 use super::material::MaterialId;
+use super::par::for_chunks;
 use super::store::{Particles, flag};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Flags `DEAD` every particle with a position, displacement or temperature that is not
+/// finite (the grid already kept it out of every pair, so nothing spread); returns how many.
+/// A count of particles: the same in any chunking.
+pub fn flag_nonfinite(p: &mut Particles, par: Parallelism) -> u64 {
+    let (pos, vel, temp) = (&p.pos, &p.vel, &p.temperature);
+    let found = AtomicU64::new(0);
+    for_chunks(par, p.flags.as_mut_slice(), |s, flags: &mut [u8]| {
+        let mut n = 0;
+        for (k, f) in flags.iter_mut().enumerate() {
+            let i = s + k;
+            if *f & flag::DEAD == 0 && !(pos[i].is_finite() && vel[i].is_finite() && temp[i].is_finite()) {
+                *f |= flag::DEAD;
+                n += 1;
+            }
+        }
+        found.fetch_add(n, Ordering::Relaxed);
+    });
+    found.into_inner()
+}
 
 /// Removes every particle flagged `DEAD`; returns how many.
 pub fn compact(p: &mut Particles) -> usize {

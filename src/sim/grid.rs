@@ -618,7 +618,8 @@ fn gather_sorted<const REACH: bool>(par: Parallelism, perm: &[u32], out: SortedC
         let bodies = *bodies;
         for k in 0..n {
             let b = bodies.at(perm[k] as usize);
-            let r = if REACH { bodies.reach(&b.cold) } else { f32::NAN };
+            // (No reach where the radius is NaN: interactors and non-finite bodies.)
+            let r = if REACH && !b.radius.is_nan() { bodies.reach(&b.cold) } else { f32::NAN };
             (x[k], y[k], radius[k], reach[k]) = (b.pos.x, b.pos.y, b.radius, r);
             (cold[k], skey[k]) = (b.cold, b.key);
         }
@@ -696,8 +697,11 @@ impl<'a> Bodies<'a> {
         let core = m.radius + if m.interactor { bias } else { 0.0 };
         let asleep = sleep::asleep(flags[i], self.sleep_after);
         // An interactor is never near in the pair stages (its size is its core): its pairs run
-        // in a pass of their own, so the cells need not be sized for it.
-        let radius = if m.interactor { f32::NAN } else { m.radius + bias };
+        // in a pass of their own, so the cells need not be sized for it. Nor is a particle with
+        // a value that is not finite, which would spread to every neighbour (compact.rs
+        // removes it at the end of the tick).
+        let finite = pos.is_finite() && vel.is_finite() && self.temperature[..n][i].is_finite();
+        let radius = if m.interactor || !finite { f32::NAN } else { m.radius + bias };
         Body { pos, radius, cold: Cold { vel, core, mat, asleep }, key: self.keys[i] }
     }
 }

@@ -64,7 +64,7 @@ impl ParticleWorld {
         p.handle.iter().for_each(|&h| w.put(h));
         let st = &self.state;
         let counters =
-            [p.len() as u64, st.tick, st.refused, st.spawned, st.sleepers as u64, st.thermal_dirty as u64];
+            [p.len() as u64, st.tick, st.refused, st.spawned, st.removed_nonfinite, st.sleepers as u64, st.thermal_dirty as u64];
         for c in counters {
             w.put(c as u32);
             w.put((c >> 32) as u32);

@@ -31,6 +31,8 @@ pub struct SimState {
     pub(crate) dt_prev: f32,
     pub(crate) refused: u64,
     pub(crate) spawned: u64,
+    /// Particles removed because a value of theirs stopped being finite (compact.rs).
+    pub(crate) removed_nonfinite: u64,
     /// Enthalpy changed outside the heat stage (laser, blast): check phases next tick.
     pub(crate) thermal_dirty: bool,
     /// Particles asleep after the last tick (sleep.rs).
@@ -133,6 +135,7 @@ impl SimState {
                 s.tick,
                 s.refused,
                 s.spawned,
+                s.removed_nonfinite,
                 s.sleepers as u64,
                 s.thermal_dirty as u64,
                 s.dt_prev.to_bits() as u64,
@@ -157,11 +160,12 @@ impl SimState {
         use std::fmt::Write as _;
         let p = &self.particles;
         let mut s = format!(
-            "sim tick {} particles {} refused {} spawned {} sleepers {} thermal_dirty {} dt_prev {:?}\n",
+            "sim tick {} particles {} refused {} spawned {} removed_nonfinite {} sleepers {} thermal_dirty {} dt_prev {:?}\n",
             self.tick,
             p.len(),
             self.refused,
             self.spawned,
+            self.removed_nonfinite,
             self.sleepers,
             self.thermal_dirty,
             self.dt_prev

@@ -97,6 +97,7 @@ impl ParticleWorld {
             dt_prev,
             refused: 0,
             spawned: 0,
+            removed_nonfinite: 0,
             thermal_dirty: false,
             sleepers: 0,
         };
@@ -347,6 +348,11 @@ impl ParticleWorld {
         self.state.particles.capacity()
     }
     /// Spawns refused because the world was full.
+    /// Particles removed so far because a value of theirs stopped being finite.
+    pub fn removed_nonfinite(&self) -> u64 {
+        self.state.removed_nonfinite
+    }
+
     pub fn refused_spawns(&self) -> u64 {
         self.state.refused
     }
