@@ -342,7 +342,12 @@ fn a_non_finite_particle_is_removed_and_counted_without_spreading() {
     assert_eq!(s.world.nonfinite_count(), 2, "one particle poisoned: its enthalpy and temperature");
     for _ in 0..60 {
         s.world.step();
-        assert_eq!(s.world.nonfinite_count(), 0, "tick {}: a non-finite value spread or stayed", s.world.tick());
+        assert_eq!(
+            s.world.nonfinite_count(),
+            0,
+            "tick {}: a non-finite value spread or stayed",
+            s.world.tick()
+        );
     }
     assert_eq!(s.world.removed_nonfinite(), 1);
     assert_eq!(s.world.len(), n - 1);

@@ -8,7 +8,9 @@
 //! from their sorted indices (unique, and the same at any thread count), never NaN.
 //!
 //! Each pair is computed once inside a block and both sides take their share (halfshell.rs:
-//! deterministic at any thread count); accelerations are summed in f64 (`ContactSums`). Pairs of
+//! deterministic at any thread count); accelerations are summed in f64 (`ContactSums`).
+//! Interactors are not in the half-shell: their pushes come after it, from a pass over the
+//! cells within each one's reach (`Contacts::interactor_pairs`). Pairs of
 //! two sleepers are skipped, and a touch fast enough wakes a sleeper (sleep.rs).
 
 use super::config::Parallelism;
@@ -122,6 +124,16 @@ struct Law {
     visc: f32,
     /// Squared relative displacement per substep of a touch that wakes a sleeper.
     wake_step2: f32,
+}
+
+impl Law {
+    fn of(params: &ContactParams) -> Law {
+        Law {
+            damping_less_visc: params.damping - params.viscosity,
+            visc: params.viscosity,
+            wake_step2: params.wake_step2,
+        }
+    }
 }
 
 /// The pair law: repulsion in the overlap, `n push (touch - d)`, less damping of the relative
@@ -329,11 +341,7 @@ impl<'g, const HEAT: bool, const TOUCHED: bool, const SLEEP: bool> PairKernel
 impl Contacts {
     pub fn run(&mut self, grid: &Grid, table: &MaterialTable, params: &ContactParams) {
         self.fill_pairs(table, params);
-        let law = Law {
-            damping_less_visc: params.damping - params.viscosity,
-            visc: params.viscosity,
-            wake_step2: params.wake_step2,
-        };
+        let law = Law::of(params);
         let k = (grid, law, params.par);
         match (params.heat, params.touched, params.sleepers) {
             (false, false, false) => self.run_kernel::<false, false, false>(k),
@@ -362,11 +370,7 @@ impl Contacts {
     /// (an interactor is pinned: nothing acts on it), added after the half-shell's sums one
     /// interactor at a time, so the order never depends on the thread count.
     pub fn interactor_pairs(&mut self, grid: &Grid, interactors: &[usize], params: &ContactParams) {
-        let law = Law {
-            damping_less_visc: params.damping - params.viscosity,
-            visc: params.viscosity,
-            wake_step2: params.wake_step2,
-        };
+        let law = Law::of(params);
         match (params.touched, params.sleepers) {
             (false, false) => self.pairs_of::<false, false>(grid, interactors, law),
             (false, true) => self.pairs_of::<false, true>(grid, interactors, law),

@@ -63,8 +63,15 @@ impl ParticleWorld {
         p.flags.iter().for_each(|&f| w.put(f as u32));
         p.handle.iter().for_each(|&h| w.put(h));
         let st = &self.state;
-        let counters =
-            [p.len() as u64, st.tick, st.refused, st.spawned, st.removed_nonfinite, st.sleepers as u64, st.thermal_dirty as u64];
+        let counters = [
+            p.len() as u64,
+            st.tick,
+            st.refused,
+            st.spawned,
+            st.removed_nonfinite,
+            st.sleepers as u64,
+            st.thermal_dirty as u64,
+        ];
         for c in counters {
             w.put(c as u32);
             w.put((c >> 32) as u32);

@@ -233,7 +233,8 @@ impl ParticleWorld {
                 }
             }
         }
-        self.state.removed_nonfinite += compact::flag_nonfinite(&mut self.state.particles, self.config.parallelism);
+        self.state.removed_nonfinite +=
+            compact::flag_nonfinite(&mut self.state.particles, self.config.parallelism);
         let dead = compact::compact(&mut self.state.particles);
         let events = &self.state.events;
         let changed = events.phase_changes > 0 || events.reactions.iter().any(|&c| c > 0);
