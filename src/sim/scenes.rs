@@ -332,7 +332,8 @@ pub fn melt_block() -> Scene {
 }
 
 /// Spawns a hex lattice `spacing` apart over `rect` (px), every point at least a radius clear of
-/// the walls (a level's pool, poured into the cave as it is). Returns how many.
+/// the walls and a diameter clear of the particles already there (a level's pool poured around
+/// what stands in it). Returns how many.
 pub fn pool(
     w: &mut ParticleWorld,
     m: MaterialId,
@@ -341,6 +342,7 @@ pub fn pool(
     temperature: Option<f32>,
 ) -> usize {
     let t = temperature.unwrap_or(w.table().get(m).temperature);
+    let taken = Taken::of(w);
     let row = spacing * 0.866_025_4;
     let mut n = 0;
     let mut y = rect.y1 as f32 - spacing / 2.0;
@@ -349,7 +351,7 @@ pub fn pool(
         let mut x = rect.x0 as f32 + spacing / 2.0 + if odd { spacing / 2.0 } else { 0.0 };
         while x < rect.x1 as f32 {
             let p = Vec2::new(x, y);
-            if w.field().sample(p) < -R {
+            if w.field().sample(p) < -R && !taken.near(p) {
                 n += w.spawn_hot(m, p, Vec2::ZERO, t).is_ok() as usize;
             }
             x += spacing;
@@ -358,6 +360,47 @@ pub fn pool(
         odd = !odd;
     }
     n
+}
+
+/// The particles already in a world in cells a diameter wide, for `pool`.
+struct Taken {
+    cols: usize,
+    rows: usize,
+    cells: Vec<Vec<Vec2>>,
+}
+
+impl Taken {
+    const CELL: f32 = 2.0 * R;
+
+    fn of(w: &ParticleWorld) -> Taken {
+        let cols = (w.walls().width() as f32 / Self::CELL).ceil() as usize;
+        let rows = (w.walls().height() as f32 / Self::CELL).ceil() as usize;
+        let mut cells = vec![Vec::new(); cols * rows];
+        for p in w.positions() {
+            if let Some(c) = Self::cell(p.x, cols).zip(Self::cell(p.y, rows)) {
+                cells[c.1 * cols + c.0].push(*p);
+            }
+        }
+        Taken { cols, rows, cells }
+    }
+
+    fn cell(v: f32, n: usize) -> Option<usize> {
+        let c = (v / Self::CELL).floor();
+        (c >= 0.0 && (c as usize) < n).then_some(c as usize)
+    }
+
+    /// Whether a particle lies within a diameter of `p` (the 3x3 cells around it).
+    fn near(&self, p: Vec2) -> bool {
+        let (Some(cx), Some(cy)) = (Self::cell(p.x, self.cols), Self::cell(p.y, self.rows)) else {
+            return false;
+        };
+        let (xs, ys) = (
+            cx.saturating_sub(1)..=(cx + 1).min(self.cols - 1),
+            cy.saturating_sub(1)..=(cy + 1).min(self.rows - 1),
+        );
+        ys.flat_map(|y| xs.clone().map(move |x| (x, y)))
+            .any(|(x, y)| self.cells[y * self.cols + x].iter().any(|q| q.distance(p) < Self::CELL))
+    }
 }
 
 /// The cave of `small_level` (after levels/01_water_cave.ron): a chamber carved out of rock, a
@@ -446,8 +489,9 @@ pub fn heat() -> Scene {
     s
 }
 
-/// A lake 150 layers deep and 1236 px wide at the rest packing, left alone (it settles and
-/// falls asleep), in a box with room above it for a ship.
+/// A lake 150 layers deep and 1236 px wide at the rest packing, left alone, in a box with room
+/// above it for a ship (the level-scale issue asks it to rest within 3 % of the packing's height
+/// and fall asleep; docs/bench/README.md says how far it is from that).
 pub fn lake() -> Scene {
     let (layers, width) = (150, 308);
     let inner_w = hex_width(width).ceil() as u32;
