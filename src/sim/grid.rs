@@ -21,7 +21,7 @@ use super::par::for_chunks;
 use super::sleep;
 use super::store::Particles;
 use glam::Vec2;
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 
 /// What the contact test reads of a particle for every candidate pair (one entry of
 /// `HotLanes`).
@@ -144,6 +144,9 @@ pub struct Grid {
     pub(crate) cold: Vec<Cold>,
     /// Temperature by sorted index (heat pass).
     pub(crate) temp: Vec<f32>,
+    /// Bodies of this build with a position, displacement or temperature that is not finite
+    /// (kept out of every pair; the compact stage removes them).
+    pub(crate) nonfinite: usize,
     /// Whether this build filled the reaches and temperatures (`GridInput::heat_terms`); else
     /// `temp` is empty and every reach NaN.
     pub(crate) heat_terms: bool,
@@ -169,6 +172,8 @@ struct Body {
     /// Contact radius.
     radius: f32,
     key: u32,
+    /// Position, displacement and temperature finite.
+    finite: bool,
 }
 
 /// The cell of a run of consecutive sorted indices: where its particles end, its three
@@ -439,7 +444,7 @@ impl Grid {
         debug_assert!(self.start.windows(2).all(|w| w[0] <= w[1]) && self.start[cells] as usize == n);
         let bodies = Bodies::new(p, input, &self.keys);
         let out = (&mut self.hot, &mut self.cold, &mut self.skey, &mut self.temp);
-        fill_sorted(input, &self.perm, out, &bodies);
+        self.nonfinite = fill_sorted(input, &self.perm, out, &bodies);
         self.heat_terms = input.heat_terms;
         if input.reorder {
             self.reorder(p, input.par);
@@ -575,8 +580,9 @@ type SortedChunk<'c> =
     ((&'c mut [f32], (&'c mut [f32], (&'c mut [f32], &'c mut [f32]))), (&'c mut [Cold], &'c mut [u32]));
 
 /// Fills the bodies in cell order: sorted index k from slot `perm[k]` (with the reach, and the
-/// temperature where the substep reads it).
-fn fill_sorted(input: &GridInput, perm: &[u32], out: SortedOut, bodies: &Bodies) {
+/// temperature where the substep reads it); returns how many bodies had a value that is not
+/// finite.
+fn fill_sorted(input: &GridInput, perm: &[u32], out: SortedOut, bodies: &Bodies) -> usize {
     let (hot, cold, skey, temp) = out;
     let n = perm.len();
     for lane in [&mut hot.x, &mut hot.y, &mut hot.radius, &mut hot.reach] {
@@ -589,11 +595,11 @@ fn fill_sorted(input: &GridInput, perm: &[u32], out: SortedOut, bodies: &Bodies)
     let lanes = (&mut hot.x[..n], (&mut hot.y[..n], (&mut hot.radius[..n], &mut hot.reach[..n])));
     let out = (lanes, (cold.as_mut_slice(), skey.as_mut_slice()));
     // Reaches only where a pass reads them (else never-near NaN).
-    if input.heat_terms {
-        gather_sorted::<true>(input.par, perm, out, bodies);
+    let nonfinite = if input.heat_terms {
+        gather_sorted::<true>(input.par, perm, out, bodies)
     } else {
-        gather_sorted::<false>(input.par, perm, out, bodies);
-    }
+        gather_sorted::<false>(input.par, perm, out, bodies)
+    };
     temp.clear();
     if input.heat_terms {
         temp.resize(n, 0.0);
@@ -604,10 +610,18 @@ fn fill_sorted(input: &GridInput, perm: &[u32], out: SortedOut, bodies: &Bodies)
             }
         });
     }
+    nonfinite
 }
 
 /// The gather of `fill_sorted` into the chunks of `out`, with or without the reaches.
-fn gather_sorted<const REACH: bool>(par: Parallelism, perm: &[u32], out: SortedChunk, bodies: &Bodies) {
+/// Returns how many bodies had a value that is not finite.
+fn gather_sorted<const REACH: bool>(
+    par: Parallelism,
+    perm: &[u32],
+    out: SortedChunk,
+    bodies: &Bodies,
+) -> usize {
+    let nonfinite = AtomicUsize::new(0);
     for_chunks(par, out, |s, ((x, (y, (radius, reach))), (cold, skey)): SortedChunk| {
         // Every slice cut to the chunk's length: one bounds check on `k` covers them all.
         let n = x.len();
@@ -616,14 +630,20 @@ fn gather_sorted<const REACH: bool>(par: Parallelism, perm: &[u32], out: SortedC
         // A copy of `bodies` of the chunk's own: its slices can stay in registers (through the
         // shared reference, every slice's pointer and length were reloaded per particle).
         let bodies = *bodies;
+        let mut bad = 0;
         for k in 0..n {
             let b = bodies.at(perm[k] as usize);
             // (No reach where the radius is NaN: interactors and non-finite bodies.)
             let r = if REACH && !b.radius.is_nan() { bodies.reach(&b.cold) } else { f32::NAN };
             (x[k], y[k], radius[k], reach[k]) = (b.pos.x, b.pos.y, b.radius, r);
             (cold[k], skey[k]) = (b.cold, b.key);
+            bad += !b.finite as usize;
+        }
+        if bad > 0 {
+            nonfinite.fetch_add(bad, Ordering::Relaxed);
         }
     });
+    nonfinite.into_inner()
 }
 
 /// What the contact stages read of each particle, computed by slot.
@@ -702,7 +722,7 @@ impl<'a> Bodies<'a> {
         // removes it at the end of the tick).
         let finite = pos.is_finite() && vel.is_finite() && self.temperature[..n][i].is_finite();
         let radius = if m.interactor || !finite { f32::NAN } else { m.radius + bias };
-        Body { pos, radius, cold: Cold { vel, core, mat, asleep }, key: self.keys[i] }
+        Body { pos, radius, cold: Cold { vel, core, mat, asleep }, key: self.keys[i], finite }
     }
 }
 

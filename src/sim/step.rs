@@ -233,8 +233,12 @@ impl ParticleWorld {
                 }
             }
         }
-        self.state.removed_nonfinite +=
-            compact::flag_nonfinite(&mut self.state.particles, self.config.parallelism);
+        // A value that stops being finite stays so, and the grid of the last substep saw it:
+        // only then is there anything to look for.
+        if self.grid.nonfinite > 0 {
+            self.state.removed_nonfinite +=
+                compact::flag_nonfinite(&mut self.state.particles, self.config.parallelism);
+        }
         let dead = compact::compact(&mut self.state.particles);
         let events = &self.state.events;
         let changed = events.phase_changes > 0 || events.reactions.iter().any(|&c| c > 0);
