@@ -73,9 +73,67 @@ fn pause_freezes_the_state_until_pressed_again() {
 
 #[test]
 fn the_game_hash_is_the_same_on_1_and_3_threads() {
-    let on = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
-        pool.install(|| run("02_magma_cave.ron", 300, 0))
-    };
+    let on = |threads: usize| common::on_threads(threads, || run("02_magma_cave.ron", 300, 0));
     assert_eq!(on(1), on(3), "the tick depends on the thread count");
+}
+
+#[test]
+fn the_hash_is_the_same_on_1_2_and_3_threads_with_enemies_missiles_and_explosions() {
+    let level = common::corpus_level("turret_cave.ron");
+    let on = |threads: usize| {
+        common::on_threads(threads, || {
+            let mut game = magmaflow::game::Game::new(&level, common::materials());
+            let (mut shots, mut blasts, mut hashes) = (0, 0, Vec::new());
+            for tick in 0..3_000 {
+                game.step(into_range_then_circle(tick));
+                let report = game.view().report;
+                shots += report.shots_fired;
+                blasts += report.missiles_exploded;
+                if tick % 500 == 499 {
+                    hashes.push(game.state_hash());
+                }
+            }
+            (hashes, shots, blasts)
+        })
+    };
+    let one = on(1);
+    assert!(one.1 > 0 && one.2 > 0, "the run should have shots and explosions in play: {one:?}");
+    assert_eq!(one, on(2), "2 threads differ from 1");
+    assert_eq!(one, on(3), "3 threads differ from 1");
+}
+
+#[test]
+fn the_hash_is_the_same_on_1_2_and_3_threads_as_soft_rock_breaks_and_a_gate_opens() {
+    let level = common::corpus_level("gate_cave.ron");
+    let script = std::fs::read_to_string(common::repo_path("tests/replays/08_soft_rock_and_a_gate.inputs.ron"))
+        .expect("the corpus script");
+    let frames = magmaflow::replay::parse_script(&script, "08.inputs.ron").expect("a valid script");
+    let on = |threads: usize| {
+        common::on_threads(threads, || {
+            let mut game = magmaflow::game::Game::new(&level, common::materials());
+            let mut hashes = Vec::new();
+            for (tick, frame) in frames.iter().enumerate() {
+                game.step(*frame);
+                if tick % 50 == 49 {
+                    hashes.push(game.state_hash());
+                }
+            }
+            (hashes, game.walls().wall_count(), game.view().switches)
+        })
+    };
+    let one = on(1);
+    assert!(one.1 < 20_600 - 2_200 && one.2.iter().all(|(_, thrown)| *thrown), "rock broke, the gate opened");
+    assert_eq!(one, on(2), "2 threads differ from 1");
+    assert_eq!(one, on(3), "3 threads differ from 1");
+}
+
+/// The corpus case's approach (drift into the turret's range, hover while it shoots), then
+/// circling and firing.
+fn into_range_then_circle(tick: u64) -> magmaflow::input::InputFrame {
+    let hover = |move_x| magmaflow::input::InputFrame { move_x, move_y: -17, ..Default::default() };
+    match tick {
+        0..30 => hover(80),
+        30..240 => hover(0),
+        _ => common::scripted_input(tick, 0),
+    }
 }

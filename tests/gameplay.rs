@@ -9,16 +9,9 @@ use magmaflow::game::{EntityHit, EntityKind, Game, Outcome, ShipDestroyed, Touch
 use magmaflow::input::{InputFrame, button};
 use magmaflow::level::Level;
 
-/// A closed 240 x 200 box of format 2 with `entities` and `pools` (RON lists' insides).
+/// The test box of format 2 with `entities` and `pools` (RON lists' insides).
 fn level(ship: (f32, f32), entities: &str, pools: &str) -> Game {
-    let text = format!(
-        "(version: 2, name: \"box\", size: (240, 200), base: Solid,
-          walls: [Carve(points: [(8, 8), (232, 8), (232, 192), (8, 192)])],
-          ship_start: ({}, {}), pools: [{pools}], entities: [{entities}])",
-        ship.0, ship.1
-    );
-    let level = Level::parse(&text, "box.ron", &common::materials()).expect("the test level is valid");
-    Game::new(&level, common::materials())
+    common::box_game(ship, "", entities, pools)
 }
 
 fn input(move_x: i8, move_y: i8, grab: bool) -> InputFrame {

@@ -2,7 +2,9 @@
 //! particles as slices, the ship as a sprite, the HUD. Buffers are kept between frames so a
 //! frame allocates nothing once the particle count has peaked.
 
-use crate::game::{Game, LevelResult, Outcome, SHIP_RADIUS, SURVIVOR_RADIUS};
+use crate::game::{
+    CRAWLER_RADIUS, EnemyKind, Game, LevelResult, Outcome, SHIP_RADIUS, SURVIVOR_RADIUS, TURRET_RADIUS,
+};
 use crate::render::{
     Camera, FoamEvent, FrameScene, Hud, MaterialLook, ParticleSlices, Phase, Sprite, SpriteKind, WallImage,
 };
@@ -19,6 +21,9 @@ pub(super) const FOAM_FULL: f32 = 400.0;
 pub struct SceneBuilder {
     walls: Vec<u8>,
     walls_sent: bool,
+    /// The wall pixel count sent: a game only ever clears walls (blasts, gates), so within one
+    /// run, even seeking a replay back, a different set of walls has a different count.
+    walls_counted: usize,
     sprites: Vec<Sprite>,
     palette: Vec<MaterialLook>,
     particles: ParticleBuffers,
@@ -30,8 +35,10 @@ pub struct SceneBuilder {
 /// The drawn half-sizes of the exit, a missile, a gem and a checkpoint, px.
 const EXIT_SPRITE_RADIUS: f32 = 14.0;
 const MISSILE_SPRITE_RADIUS: f32 = 7.0;
+const SHOT_SPRITE_RADIUS: f32 = 5.0;
 const GEM_SPRITE_RADIUS: f32 = 7.0;
 const CHECKPOINT_SPRITE_RADIUS: f32 = 12.0;
+const SWITCH_SPRITE_RADIUS: f32 = 9.0;
 
 /// The HUD line for a result: what is left to do, or how the level ended.
 fn result_message(result: Option<&LevelResult>) -> String {
@@ -111,11 +118,12 @@ impl SceneBuilder {
     pub fn build<'a>(&'a mut self, game: &mut Game, alpha: f32) -> FrameScene<'a> {
         let map = game.walls();
         let (w, h) = (map.width(), map.height());
-        let walls_changed = !self.walls_sent;
+        let count = map.wall_count();
+        let walls_changed = !self.walls_sent || count != self.walls_counted;
         if walls_changed {
             self.walls.clear();
             self.walls.extend(map.bits().iter().map(|&wall| wall as u8));
-            self.walls_sent = true;
+            (self.walls_sent, self.walls_counted) = (true, count);
         }
         let world = game.particles();
         if self.palette.len() != world.table().len() {
@@ -165,11 +173,35 @@ impl SceneBuilder {
             kind: if *reached { SpriteKind::CheckpointReached } else { SpriteKind::Checkpoint },
             radius: CHECKPOINT_SPRITE_RADIUS,
         }));
+        self.sprites.extend(view.switches.iter().map(|(p, thrown)| Sprite {
+            pos: p.to_array(),
+            angle: 0.0,
+            kind: if *thrown { SpriteKind::SwitchThrown } else { SpriteKind::Switch },
+            radius: SWITCH_SPRITE_RADIUS,
+        }));
         self.sprites.extend(view.missiles.iter().map(|(p, angle)| Sprite {
             pos: p.to_array(),
             angle: *angle,
             kind: SpriteKind::Missile,
             radius: MISSILE_SPRITE_RADIUS,
+        }));
+        self.sprites.extend(view.enemies.iter().map(|(kind, p, angle)| Sprite {
+            pos: p.to_array(),
+            angle: *angle,
+            kind: match kind {
+                EnemyKind::Turret => SpriteKind::Turret,
+                EnemyKind::Crawler => SpriteKind::Enemy,
+            },
+            radius: match kind {
+                EnemyKind::Turret => TURRET_RADIUS * 1.3,
+                EnemyKind::Crawler => CRAWLER_RADIUS * 1.3,
+            },
+        }));
+        self.sprites.extend(view.shots.iter().map(|p| Sprite {
+            pos: p.to_array(),
+            angle: 0.0,
+            kind: SpriteKind::Shot,
+            radius: SHOT_SPRITE_RADIUS,
         }));
         let paused = game.paused();
         let time = game.tick() as f32 / crate::game::TICK_HZ as f32;

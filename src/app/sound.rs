@@ -10,6 +10,8 @@ use crate::game::Game;
 const OVERHEAT_AT: f32 = 0.8;
 /// The size a missile's explosion sounds (world px, as the sim's explosions report theirs).
 const MISSILE_BLAST_SOUND: f32 = 40.0;
+/// An enemy going up sounds like a smaller blast.
+const ENEMY_BLAST_SOUND: f32 = 28.0;
 /// Splashes per tick worth a sound; the rest of a big splash is the same noise.
 const SPLASHES_PER_TICK: usize = 3;
 
@@ -46,5 +48,9 @@ pub fn tick_sounds(game: &mut Game, out: &mut Vec<SoundEvent>) {
     out.extend(std::iter::repeat_n(
         SoundEvent::Explosion { size: MISSILE_BLAST_SOUND },
         report.missiles_exploded as usize,
+    ));
+    out.extend(std::iter::repeat_n(
+        SoundEvent::Explosion { size: ENEMY_BLAST_SOUND },
+        report.enemies_destroyed as usize,
     ));
 }

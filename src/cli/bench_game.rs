@@ -36,7 +36,7 @@ pub fn run(
 ) -> Result<Vec<GameBenchRow>, String> {
     let mut rows = Vec::new();
     for path in levels {
-        let level = Level::load(path, &table).map_err(|e| e.to_string())?;
+        let level = Level::load(path, table).map_err(|e| e.to_string())?;
         for &t in threads {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build().map_err(|e| e.to_string())?;
             rows.push(pool.install(|| measure(&level, table, t)));

@@ -49,7 +49,7 @@ pub fn run(
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     let mut rows = Vec::new();
     for path in levels {
-        let level = Level::load(path, &table).map_err(|e| e.to_string())?;
+        let level = Level::load(path, table).map_err(|e| e.to_string())?;
         let active = record(&level, table, &dir.join("active.replay"), pilot)?;
         let quiet = record(&level, table, &dir.join("quiet.replay"), |_| InputFrame::NEUTRAL)?;
         let per_minute = |bytes: u64| bytes as f64 / (FRAMES as f64 / TICK_HZ as f64 / 60.0);

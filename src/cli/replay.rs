@@ -406,7 +406,8 @@ fn dump_both(
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().map_err(|e| e.to_string())?;
     let threads = rayon::current_num_threads();
-    let runs: [(String, &dyn Fn(&mut Game, magmaflow::input::InputFrame)); 2] = [
+    type Step<'a> = &'a dyn Fn(&mut Game, magmaflow::input::InputFrame);
+    let runs: [(String, Step); 2] = [
         (format!("threads-{threads}.txt"), &|g, f| g.step(f)),
         ("threads-1.txt".to_string(), &|g, f| pool.install(|| g.step(f))),
     ];

@@ -16,6 +16,7 @@ pub mod jfa;
 pub mod jfa_gpu;
 pub mod meijster;
 pub mod push_out;
+mod ray;
 mod seeds;
 pub mod signed;
 pub mod testmaps;
@@ -26,7 +27,7 @@ pub use meijster::Meijster;
 pub use push_out::{PushOut, Surface};
 pub use signed::{BRIGHTNESS_RANGE_PX, DEFAULT_MAX_DIST, SignedField, UNCLAMPED};
 pub use tiles::Tiles;
-pub use wallmap::{FieldError, MAX_SIDE, Rect, WallMap};
+pub use wallmap::{FieldError, MAX_SIDE, Rect, WallMap, for_polygon_pixels};
 
 /// The CPU methods, each producing a field clamped only at width + height (so they compare).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

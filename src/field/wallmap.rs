@@ -181,18 +181,8 @@ impl WallMap {
     /// Sets every pixel whose centre lies inside `points` (even-odd rule, sampled at pixel
     /// centres: shared edges of adjacent polygons never leave a gap or a double row) to `wall`.
     pub fn fill_polygon(&mut self, points: &[(f32, f32)], wall: bool) {
-        let mut crossings = Vec::new();
-        for y in 0..self.height {
-            polygon_row_crossings(points, y as f32 + 0.5, &mut crossings);
-            for pair in crossings.chunks_exact(2) {
-                // Pixel x is inside when x + 0.5 lies in [a, b).
-                let x0 = (pair[0] - 0.5).ceil().max(0.0) as u32;
-                let x1 = ((pair[1] - 0.5).ceil().max(0.0) as u32).min(self.width);
-                for x in x0..x1 {
-                    self.set(x, y, wall);
-                }
-            }
-        }
+        let (width, height) = (self.width, self.height);
+        for_polygon_pixels(points, width, height, |x, y| self.set(x, y, wall));
     }
 
     /// Row-major bits, `width * height` long.
@@ -203,6 +193,23 @@ impl WallMap {
     /// Number of wall pixels in the map (the virtual frame not counted).
     pub fn wall_count(&self) -> usize {
         self.bits.iter().filter(|&&b| b).count()
+    }
+}
+
+/// Calls `pixel(x, y)` for every pixel of a `width` x `height` map whose centre lies inside
+/// `points` (the even-odd rule of [`WallMap::fill_polygon`]), row by row.
+pub fn for_polygon_pixels(points: &[(f32, f32)], width: u32, height: u32, mut pixel: impl FnMut(u32, u32)) {
+    let mut crossings = Vec::new();
+    for y in 0..height {
+        polygon_row_crossings(points, y as f32 + 0.5, &mut crossings);
+        for pair in crossings.chunks_exact(2) {
+            // Pixel x is inside when x + 0.5 lies in [a, b).
+            let x0 = (pair[0] - 0.5).ceil().max(0.0) as u32;
+            let x1 = ((pair[1] - 0.5).ceil().max(0.0) as u32).min(width);
+            for x in x0..x1 {
+                pixel(x, y);
+            }
+        }
     }
 }
 

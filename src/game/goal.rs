@@ -1,13 +1,15 @@
 //! The level's goal: the exit opens once every survivor is rescued or lost, and the ship flying
 //! into it (its interactors touching the exit's) completes the level; more than `MAX_LOST`
-//! survivors lost fails it. The result (rescued, lost, gems, time, ships lost, score) is game state
-//! on a level entity, so replays and regression tests can assert it.
+//! survivors lost fails it. The result (rescued, lost, gems, enemies destroyed, time, ships lost,
+//! score) is game state on a level entity, so replays and regression tests can assert it.
 
 use bevy_ecs::message::MessageRegistry;
 use bevy_ecs::prelude::*;
+use bevy_ecs::system::SystemParam;
 use glam::Vec2;
 
 use super::EntityKind;
+use super::enemies::EnemyDestroyed;
 use super::interactors::{EntityHit, Ring, spawn_standing};
 use super::items::GemCollected;
 use super::resources::{IdAllocator, StableId, TICK_HZ, TickCount};
@@ -24,6 +26,7 @@ pub const RESCUE_SCORE: u32 = 1000;
 pub const GEM_SCORE: u32 = 500;
 pub const LOST_COST: u32 = 250;
 pub const SHIP_COST: u32 = 100;
+pub const ENEMY_SCORE: u32 = 200;
 const EXIT_RING: Ring = Ring { radius: 12.0, count: 8, each: 4.0 };
 
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -50,13 +53,14 @@ pub struct Goal {
     pub ships_lost: u32,
     pub gems: u32,
     pub gems_total: u32,
+    pub enemies_destroyed: u32,
     /// The tick the outcome was decided.
     pub finished_at: Option<u64>,
 }
 
 impl Goal {
     pub fn score(&self) -> u32 {
-        (self.rescued * RESCUE_SCORE + self.gems * GEM_SCORE)
+        (self.rescued * RESCUE_SCORE + self.gems * GEM_SCORE + self.enemies_destroyed * ENEMY_SCORE)
             .saturating_sub(self.lost * LOST_COST + self.ships_lost * SHIP_COST)
     }
 
@@ -90,6 +94,9 @@ pub struct LevelResult {
     pub ships_lost: u32,
     pub gems: u32,
     pub gems_total: u32,
+    /// Absent from replays recorded before there were enemies.
+    #[serde(default)]
+    pub enemies_destroyed: u32,
     pub score: u32,
     /// Seconds of play until the outcome (or so far).
     pub time: f32,
@@ -106,6 +113,7 @@ impl LevelResult {
             ships_lost: goal.ships_lost,
             gems: goal.gems,
             gems_total: goal.gems_total,
+            enemies_destroyed: goal.enemies_destroyed,
             score: goal.score(),
             time: ticks as f32 / TICK_HZ as f32,
         }
@@ -132,6 +140,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
         ships_lost: 0,
         gems: 0,
         gems_total,
+        enemies_destroyed: 0,
         finished_at: None,
     };
     let id = world.resource_mut::<IdAllocator>().allocate();
@@ -155,29 +164,56 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
     );
 }
 
+/// The tick's scored events; each system that counts them reads them once.
+#[derive(SystemParam)]
+pub(super) struct TickEvents<'w, 's> {
+    rescued: MessageReader<'w, 's, Rescued>,
+    lost: MessageReader<'w, 's, Lost>,
+    ships_lost: MessageReader<'w, 's, ShipDestroyed>,
+    gems: MessageReader<'w, 's, GemCollected>,
+    enemies_destroyed: MessageReader<'w, 's, EnemyDestroyed>,
+}
+
+/// How many of each scored event the tick had.
+pub(super) struct EventCounts {
+    pub rescued: u32,
+    pub lost: u32,
+    pub ships_lost: u32,
+    pub gems: u32,
+    pub enemies_destroyed: u32,
+}
+
+impl TickEvents<'_, '_> {
+    pub(super) fn count(&mut self) -> EventCounts {
+        EventCounts {
+            rescued: self.rescued.read().count() as u32,
+            lost: self.lost.read().count() as u32,
+            ships_lost: self.ships_lost.read().count() as u32,
+            gems: self.gems.read().count() as u32,
+            enemies_destroyed: self.enemies_destroyed.read().count() as u32,
+        }
+    }
+}
+
 /// Rules set: rescues, losses and lost ships counted; too many lost fails the level; the exits
 /// open once nobody is left waiting.
 fn tally(
     tick: Res<TickCount>,
-    mut rescued: MessageReader<Rescued>,
-    mut lost: MessageReader<Lost>,
-    mut destroyed: MessageReader<ShipDestroyed>,
-    mut gems: MessageReader<GemCollected>,
+    mut events: TickEvents,
     mut goals: Query<&mut Goal>,
     mut exits: Query<&mut Exit>,
     mut finished: MessageWriter<Finished>,
 ) {
-    let (r, l, d) =
-        (rescued.read().count() as u32, lost.read().count() as u32, destroyed.read().count() as u32);
-    let g = gems.read().count() as u32;
+    let n = events.count();
     for mut goal in &mut goals {
         if goal.outcome != Outcome::Playing {
             continue;
         }
-        goal.rescued = goal.rescued.saturating_add(r);
-        goal.lost = goal.lost.saturating_add(l);
-        goal.ships_lost = goal.ships_lost.saturating_add(d);
-        goal.gems = goal.gems.saturating_add(g);
+        goal.rescued = goal.rescued.saturating_add(n.rescued);
+        goal.lost = goal.lost.saturating_add(n.lost);
+        goal.ships_lost = goal.ships_lost.saturating_add(n.ships_lost);
+        goal.gems = goal.gems.saturating_add(n.gems);
+        goal.enemies_destroyed = goal.enemies_destroyed.saturating_add(n.enemies_destroyed);
         if goal.lost > MAX_LOST {
             goal.outcome = Outcome::Failed;
             goal.finished_at = Some(tick.0 + 1);

@@ -35,6 +35,15 @@ impl Interactors {
         let (offsets, handles) = world.spawn_ring(centre, ring, count, radius);
         Interactors { offsets, handles }
     }
+
+    /// Takes the interactors out of the particle world: the entity stays (its state is still
+    /// reported) but touches nothing from now on.
+    pub fn release(&mut self, world: &mut ParticleWorld) {
+        for h in self.handles.drain(..) {
+            world.despawn(h);
+        }
+        self.offsets.clear();
+    }
 }
 
 /// The size of an interactor ring: the circle's radius, the interactors on it (plus one at the

@@ -110,10 +110,7 @@ pub(super) fn collect_gems(
         if let Some(&(_, by)) = touches.iter().find(|(g, _)| g == id) {
             gem.collected = true;
             collected.write(GemCollected { gem: *id, by });
-            for h in ring.handles.drain(..) {
-                particles.0.despawn(h);
-            }
-            ring.offsets.clear();
+            ring.release(&mut particles.0);
         }
     }
 }

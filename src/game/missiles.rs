@@ -1,10 +1,11 @@
 //! Missiles: fire launches one along the aim (or the nose) every `FIRE_INTERVAL` ticks while
-//! held; each costs the ship a little heat. A missile is an entity with its own interactors: it
-//! explodes on touching a wall (the distance field, checked in steps shorter than its radius so
-//! it cannot pass through a 1-px wall), a solid particle or a survivor (its interactors), or at
-//! the end of its life; it flies past gems, checkpoints and exits. The blast pushes and heats the particles around it through the
-//! particle world's blast and laser hooks (so it detonates explosives), and kills survivors it
-//! touched. Magma slows missiles; water does not.
+//! held; each costs the ship a little heat. A missile is an entity with its own interactors; it
+//! homes on the nearest enemy it sees (sight ray-marched on the distance field) and explodes on
+//! touching a wall (the field, checked in steps shorter than its radius so it cannot pass
+//! through a 1-px wall), a solid particle, a survivor or an enemy (their interactors), or at the
+//! end of its life; it flies past gems, checkpoints and exits. The blast pushes and heats the
+//! particles around it through the particle world's blast and laser hooks (so it detonates
+//! explosives). Magma slows missiles; water does not.
 
 use bevy_ecs::message::MessageRegistry;
 use bevy_ecs::prelude::*;
@@ -13,13 +14,15 @@ use glam::Vec2;
 use super::EntityKind;
 use super::interactors::{EntityHit, Interactors, Touched};
 use super::particles::Particles;
-use super::resources::{IdAllocator, StableId, TICK_DT, TickInput};
+use super::resources::{IdAllocator, StableId, TickInput};
 use super::rules::ShipHeat;
 use super::schedule::TickSet;
 use super::ship::{Body, MAX_SPEED, SHIP_RADIUS, Ship};
 use super::state::{StateComponent, StateRegistry};
 use crate::input::button;
-use crate::sim::{MaterialId, Phase};
+use super::enemies::Enemy;
+use super::flight::{Media, MAGMA_DRAG, fly_straight, steer};
+use crate::field::SignedField;
 
 pub const MISSILE_SPEED: f32 = 600.0;
 pub const MISSILE_RADIUS: f32 = 3.0;
@@ -34,8 +37,9 @@ pub const BLAST_RADIUS: f32 = 40.0;
 pub const BLAST_IMPULSE: f32 = 900.0;
 /// Energy the blast deposits in the particles nearest its centre (ignites explosives).
 pub const BLAST_HEAT: f32 = 6000.0;
-/// Fraction of a missile's speed magma takes away per tick it touches it.
-const MAGMA_DRAG: f32 = 0.25;
+/// How far a missile looks for an enemy to home on, and how fast it turns toward one.
+pub const HOMING_RANGE: f32 = 320.0;
+pub const HOMING_TURN: f32 = 0.08;
 
 #[derive(Component, Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Missile {
@@ -72,24 +76,13 @@ pub struct Exploded {
     pub at: Vec2,
 }
 
-/// The material ids that slow missiles and those that stop them (solids).
-#[derive(Resource, Clone, Debug)]
-pub(super) struct MissileMedia {
-    slow: Vec<MaterialId>,
-    solid: Vec<MaterialId>,
-}
-
 pub fn install(world: &mut World, schedule: &mut Schedule) {
     let mut registry = world.resource_mut::<StateRegistry>();
     registry.register::<Missile>();
     registry.register::<Launcher>();
     MessageRegistry::register_message::<Exploded>(world);
     MessageRegistry::register_message::<Launched>(world);
-    let media = {
-        let table = world.resource::<Particles>().0.table();
-        let solid = table.iter().filter(|(_, m)| m.phase == Phase::Solid).map(|(id, _)| id).collect();
-        MissileMedia { slow: table.id("magma").into_iter().collect(), solid }
-    };
+    let media = Media::of(world.resource::<Particles>().0.table());
     world.insert_resource(media);
     let ships: Vec<Entity> = world.query_filtered::<Entity, With<Ship>>().iter(world).collect();
     for ship in ships {
@@ -141,59 +134,67 @@ fn launch(
     }
 }
 
-/// Prepare set: missiles fly straight, in steps shorter than their radius; one that reaches a
-/// wall stops there (and explodes in the rules set).
-fn fly(particles: Res<Particles>, mut missiles: Query<(&mut Missile, &mut Body)>) {
+/// Prepare set: missiles fly straight, in steps shorter than their radius (one that reaches a
+/// wall stops there and explodes in the rules set), turning toward the nearest enemy they see.
+pub(super) fn fly(
+    particles: Res<Particles>,
+    mut missiles: Query<(&mut Missile, &mut Body)>,
+    enemies: Query<(&StableId, &Enemy, &Body), Without<Missile>>,
+) {
     let field = particles.0.field();
+    let mut targets: Vec<(StableId, Vec2)> =
+        enemies.iter().filter(|(_, e, _)| e.alive).map(|(id, _, b)| (*id, b.pos)).collect();
+    targets.sort_by_key(|(id, _)| *id);
     for (mut missile, mut body) in &mut missiles {
         missile.age = missile.age.saturating_add(1);
-        body.prev_pos = body.pos;
+        if let Some(target) = nearest_in_sight(field, body.pos, &targets) {
+            body.vel = steer(body.vel, body.pos, target, HOMING_TURN);
+        }
         // A missile never flies faster than it was launched (blasts and a read-back state
         // cannot make it tunnel or stall the steps).
-        body.vel = body.vel.clamp_length_max(MISSILE_SPEED + MAX_SPEED);
-        let travel = body.vel * TICK_DT;
-        let steps = (travel.length() / MISSILE_RADIUS).ceil().max(1.0) as u32;
-        for _ in 0..steps {
-            if field.push_out(body.pos, MISSILE_RADIUS).is_some() {
-                body.vel = Vec2::ZERO;
-                break;
-            }
-            body.pos += travel / steps as f32;
-        }
+        fly_straight(field, &mut body, MISSILE_RADIUS, MISSILE_SPEED + MAX_SPEED);
     }
+}
+
+/// The nearest target within `HOMING_RANGE` with no wall between it and `from` (sight
+/// ray-marched on the distance field); the first in id order of equally near ones.
+fn nearest_in_sight(field: &SignedField, from: Vec2, targets: &[(StableId, Vec2)]) -> Option<Vec2> {
+    targets
+        .iter()
+        .map(|(_, p)| (from.distance(*p), *p))
+        .filter(|(d, p)| *d <= HOMING_RANGE && field.sees(from, *p))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, p)| p)
 }
 
 /// Rules set: what each missile touched: a wall (it stopped), a solid particle or another
 /// entity (its interactors), magma (slows it), or its life ran out.
 fn hit(
     particles: Res<Particles>,
-    media: Res<MissileMedia>,
+    media: Res<Media>,
     mut touched: MessageReader<Touched>,
     mut hits: MessageReader<EntityHit>,
     mut missiles: Query<(&StableId, &Missile, &mut Body)>,
     mut exploded: MessageWriter<Exploded>,
 ) {
     let touched: Vec<Touched> = touched.read().filter(|t| t.kind == EntityKind::Missile).copied().collect();
-    // Missiles burst on what they can harm (survivors, for now), and fly past items.
+    // Missiles burst on what they can harm, and fly past items.
     let hits: Vec<(StableId, StableId)> = hits
         .read()
         .filter_map(|h| h.with(EntityKind::Missile))
-        .filter(|(_, _, kind)| *kind == EntityKind::Survivor)
+        .filter(|(_, _, kind)| matches!(kind, EntityKind::Survivor | EntityKind::Enemy))
         .map(|(m, other, _)| (m, other))
         .collect();
     let field = particles.0.field();
     let mut list: Vec<_> = missiles.iter_mut().collect();
     list.sort_by_key(|(id, ..)| **id);
     for (id, missile, mut body) in list {
-        let mine = |m: &[MaterialId]| {
-            touched.iter().any(|t| t.owner == *id && t.count > 0 && m.contains(&t.material))
-        };
-        if mine(&media.slow) {
+        if media.slowed(&touched, *id) {
             body.vel *= 1.0 - MAGMA_DRAG;
         }
         let wall = field.push_out(body.pos, MISSILE_RADIUS).is_some();
         let entity = hits.iter().any(|(m, other)| m == id && *other != missile.owner);
-        if wall || entity || mine(&media.solid) || missile.age >= MISSILE_LIFE {
+        if wall || entity || media.stopped(&touched, *id) || missile.age >= MISSILE_LIFE {
             exploded.write(Exploded { missile: *id, by: missile.owner, at: body.pos });
         }
     }
@@ -201,19 +202,17 @@ fn hit(
 
 /// Rules set: each explosion pushes and heats the particles around it, and the missile and its
 /// interactors are removed.
-fn explode(
+pub(super) fn explode(
     mut commands: Commands,
     mut particles: ResMut<Particles>,
     mut exploded: MessageReader<Exploded>,
-    missiles: Query<(Entity, &StableId, &Interactors), With<Missile>>,
+    mut missiles: Query<(Entity, &StableId, &mut Interactors), With<Missile>>,
 ) {
     for e in exploded.read() {
         particles.0.blast(e.at, BLAST_RADIUS, BLAST_IMPULSE);
         particles.0.heat_disc(e.at, BLAST_RADIUS * 0.5, BLAST_HEAT);
-        if let Some((entity, _, ring)) = missiles.iter().find(|(_, id, _)| **id == e.missile) {
-            for h in &ring.handles {
-                particles.0.despawn(*h);
-            }
+        if let Some((entity, _, mut ring)) = missiles.iter_mut().find(|(_, id, _)| **id == e.missile) {
+            ring.release(&mut particles.0);
             commands.entity(entity).despawn();
         }
     }

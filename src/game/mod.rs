@@ -2,6 +2,9 @@
 //! `Game` owns the `World`; the window loop, headless runs, replays and tests all drive it
 //! through `step(InputFrame)`. It never imports rendering, audio or the app.
 
+mod enemies;
+mod flight;
+mod gates;
 mod goal;
 mod hash;
 mod interactors;
@@ -12,6 +15,8 @@ mod resources;
 mod rules;
 mod schedule;
 mod ship;
+mod shots;
+mod soft_rock;
 mod state;
 mod stats;
 mod survivors;
@@ -20,16 +25,20 @@ mod view;
 use bevy_ecs::prelude::*;
 use glam::Vec2;
 
+pub use enemies::{CRAWLER_RADIUS, Destroyer, Enemy, EnemyDestroyed, EnemyKind, TURRET_RADIUS};
 pub use goal::{Exit, Finished, Goal, LevelResult, MAX_LOST, Outcome};
 pub use hash::{StateHasher, canonical_bits};
 pub use interactors::{EntityHit, Heated, Interactors, Touched};
+pub use gates::{Switch, SwitchThrown};
 pub use items::{Checkpoint, CheckpointReached, Gem, GemCollected};
+pub use soft_rock::{BREAK_RADIUS, RockBroken};
 pub use missiles::{Exploded, Launched, Launcher, MISSILE_SPEED, Missile};
 pub use particles::{Emitter, Particles};
 pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInput};
 pub use rules::ShipHeat;
 pub use schedule::{Tick, TickSet, new_tick_schedule};
 pub use ship::{Body, SHIP_RADIUS, Ship, ShipDestroyed, SpawnPoint};
+pub use shots::{SHOT_HEAT, Shot, ShotFired, ShotPopped};
 pub use state::{ColumnSnapshot, GameState, StateComponent, StateDiff, StateRegistry};
 pub use stats::{EntityStats, MaterialStats, ParticleStats, Stats};
 pub use survivors::{Cause, Lost, Rescued, SURVIVOR_RADIUS, Survivor, SurvivorState};
@@ -62,6 +71,10 @@ pub enum EntityKind {
     Missile,
     Gem,
     Checkpoint,
+    Enemy,
+    /// A shot an enemy fired.
+    EnemyShot,
+    Switch,
 }
 
 impl StateComponent for EntityKind {
@@ -96,8 +109,12 @@ impl Game {
         interactors::install(&mut world, &mut schedule);
         rules::install(&mut world, &mut schedule);
         missiles::install(&mut world, &mut schedule);
+        enemies::install(&mut world, &mut schedule, level);
+        shots::install(&mut world, &mut schedule);
         survivors::install(&mut world, &mut schedule, level);
         items::install(&mut world, &mut schedule, level);
+        gates::install(&mut world, &mut schedule, level);
+        soft_rock::install(&mut world, &mut schedule, level);
         goal::install(&mut world, &mut schedule, level);
         view::install(&mut world, &mut schedule);
 
@@ -231,6 +248,7 @@ impl Game {
             ship: self.ship().map(|s| [s.pos.x, s.pos.y]),
             ship_heat: self.ship_heat(),
             refused_spawns: self.particles().refused_spawns(),
+            wall_pixels: self.walls().wall_count() as u64,
             paused: self.paused,
             result: self.view().result,
             entities: self.entities(),

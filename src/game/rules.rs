@@ -1,14 +1,18 @@
 //! Rules set: the ship's heat gauge, its health: magma and hot steam heat it through its
-//! interactors, water and ice cool it, and it sheds heat slowly. Held at full for 1.5 s (not
-//! cooled below full in time, by water say) the ship explodes and a new one starts at its
-//! spawn point (the level's start, or the last checkpoint reached).
+//! interactors (enemy shots and contact too, in their features), it sheds heat slowly on its
+//! own and fast while water or ice touch it. Held at full for 1.5 s (not cooled below full in
+//! time, by water say) the ship explodes and a new one starts at its spawn point (the level's
+//! start, or the last checkpoint reached). Enemies keep the same gauge.
 
 use bevy_ecs::prelude::*;
 
 use bevy_ecs::message::MessageRegistry;
 use glam::Vec2;
 
-use super::interactors::Heated;
+use super::flight::touches;
+use super::interactors::{Heated, Touched};
+use super::particles::Particles;
+use crate::sim::MaterialId;
 use super::resources::{StableId, TICK_DT};
 use super::schedule::TickSet;
 use super::ship::{Body, Ship, ShipDestroyed, SpawnPoint};
@@ -18,6 +22,10 @@ use super::state::{StateComponent, StateRegistry};
 pub const HEAT_TO_GAUGE: f32 = 0.002;
 /// Gauge shed per second with nothing touching.
 pub const GAUGE_COOLING: f32 = 0.08;
+/// Gauge shed per second more while water or ice touch (the talk: dive into water to cool).
+pub const WATER_COOLING: f32 = 0.8;
+/// The materials whose touch drains the gauge fast.
+const COOLANTS: [&str; 2] = ["water", "ice"];
 /// The gauge can read past full so the HUD can show how far over the ship is.
 pub const GAUGE_MAX: f32 = 1.5;
 /// Ticks at full gauge before the ship explodes.
@@ -40,18 +48,48 @@ impl StateComponent for ShipHeat {
 /// The heat rule: the gauge and what it reads.
 pub fn install(world: &mut World, schedule: &mut Schedule) {
     world.resource_mut::<StateRegistry>().register::<ShipHeat>();
+    let coolants = {
+        let table = world.resource::<Particles>().0.table();
+        COOLANTS.iter().filter_map(|name| table.id(name)).collect()
+    };
+    world.insert_resource(Coolants(coolants));
     MessageRegistry::register_message::<ShipDestroyed>(world);
     schedule.add_systems((ship_heat, overheat).chain().in_set(TickSet::Rules));
 }
 
+/// The materials that drain a heat gauge fast, by id.
+#[derive(Resource, Clone, Debug)]
+pub(super) struct Coolants(Vec<MaterialId>);
+
+impl Coolants {
+    /// Whether `owner`'s interactors touched a coolant this tick.
+    pub(super) fn cool(&self, touched: &[Touched], owner: StableId) -> bool {
+        touches(touched, owner, &self.0)
+    }
+}
+
+/// A heat gauge one tick on: plus the heat its interactors received, less the slow loss, less
+/// the fast drain while `cooled` (hot water still heats, through `heat`).
+pub(super) fn gauge_after(gauge: f32, heat: f32, cooled: bool) -> f32 {
+    let loss = GAUGE_COOLING + if cooled { WATER_COOLING } else { 0.0 };
+    (gauge + heat * HEAT_TO_GAUGE - loss * TICK_DT).clamp(0.0, GAUGE_MAX)
+}
+
+/// The heat all of `owner`'s interactors received this tick.
+pub(super) fn heat_of(heated: &[Heated], owner: StableId) -> f32 {
+    heated.iter().filter(|m| m.owner == owner).map(|m| m.heat).sum()
+}
+
 pub fn ship_heat(
+    coolants: Res<Coolants>,
     mut heated: MessageReader<Heated>,
+    mut touched: MessageReader<Touched>,
     mut ships: Query<(&StableId, &mut ShipHeat), With<Ship>>,
 ) {
-    let received: Vec<Heated> = heated.read().copied().collect();
+    let heated: Vec<Heated> = heated.read().copied().collect();
+    let touched: Vec<Touched> = touched.read().copied().collect();
     for (id, mut heat) in &mut ships {
-        let gain: f32 = received.iter().filter(|m| m.owner == *id).map(|m| m.heat).sum();
-        heat.gauge = (heat.gauge + gain * HEAT_TO_GAUGE - GAUGE_COOLING * TICK_DT).clamp(0.0, GAUGE_MAX);
+        heat.gauge = gauge_after(heat.gauge, heat_of(&heated, *id), coolants.cool(&touched, *id));
         heat.overheated = if heat.gauge >= 1.0 { heat.overheated.saturating_add(1) } else { 0 };
     }
 }

@@ -28,11 +28,14 @@ pub trait StateComponent: Component + Clone + Serialize + DeserializeOwned {
     }
 }
 
+/// A column's rows: each entity's stable id and its component's bytes.
+type Rows = Vec<(StableId, Vec<u8>)>;
+
 /// One component type's type-erased access.
 #[derive(Clone, Copy)]
 struct Column {
     name: &'static str,
-    save: fn(&mut World) -> Vec<(StableId, Vec<u8>)>,
+    save: fn(&mut World) -> Rows,
     load: fn(&mut World, Entity, &[u8]) -> Result<(), String>,
     json: fn(&[u8]) -> serde_json::Value,
     nonfinite: fn(&mut World) -> u64,

@@ -19,6 +19,8 @@ pub struct Stats {
     pub ship: Option<[f32; 2]>,
     pub ship_heat: f32,
     pub refused_spawns: u64,
+    /// Wall pixels standing (blasts break soft rock, switches open gates).
+    pub wall_pixels: u64,
     pub paused: bool,
     /// The level's result so far; `None` on a sandbox level (format 1).
     pub result: Option<super::LevelResult>,

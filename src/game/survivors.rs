@@ -1,6 +1,7 @@
 //! Survivors (the talk's "Shooter overview": a cave-rescue shooter): they stand where the level
 //! puts them until the ship's claw takes them (the grab button held while the ship's
-//! interactors touch theirs), or magma, toxic gas or a missile reaches their own interactors.
+//! interactors touch theirs), or magma, toxic gas, a missile or an enemy's shot reaches their
+//! own interactors.
 //! Every rescue and loss is a message, and both come from interactor contacts only.
 
 use bevy_ecs::message::MessageRegistry;
@@ -53,6 +54,8 @@ pub enum Cause {
     Material(MaterialId),
     /// A missile hit them.
     Missile,
+    /// An enemy's shot hit them.
+    Shot,
 }
 
 /// A survivor died.
@@ -109,9 +112,11 @@ pub(super) fn rescue_and_loss(
         .filter(|t| t.kind == EntityKind::Survivor && t.count > 0 && lethal.0.contains(&t.material))
         .map(|t| (t.owner, Cause::Material(t.material)))
         .collect();
-    harms.extend(
-        met.iter().filter(|(_, _, k)| *k == EntityKind::Missile).map(|(s, _, _)| (*s, Cause::Missile)),
-    );
+    harms.extend(met.iter().filter_map(|(s, _, k)| match k {
+        EntityKind::Missile => Some((*s, Cause::Missile)),
+        EntityKind::EnemyShot => Some((*s, Cause::Shot)),
+        _ => None,
+    }));
     let mut list: Vec<_> =
         survivors.iter_mut().filter(|(_, s, _)| s.state == SurvivorState::Waiting).collect();
     list.sort_by_key(|(id, ..)| **id);
@@ -128,9 +133,6 @@ pub(super) fn rescue_and_loss(
             (None, None) => continue,
         };
         survivor.state = outcome;
-        for h in ring.handles.drain(..) {
-            particles.0.despawn(h);
-        }
-        ring.offsets.clear();
+        ring.release(&mut particles.0);
     }
 }

@@ -1,19 +1,22 @@
 //! A plain view of the game for rendering, sound and the HUD: where the waiting survivors, the
-//! exits, the missiles, the gems and the checkpoints are, the level's result so far, and what
+//! exits, the missiles, the gems, the checkpoints, the switches, the enemies and their shots
+//! are, the level's result so far, and what
 //! happened this tick. Read once a tick; never the game's internals.
 
 use bevy_ecs::prelude::*;
 use glam::Vec2;
 
 use super::Game;
-use super::goal::{Exit, Finished, Goal, LevelResult, Outcome};
+use super::goal::{Exit, Finished, Goal, LevelResult, Outcome, TickEvents};
 use super::items::{Checkpoint, Gem};
 use super::missiles::{Exploded, Launched, Missile};
 use super::resources::StableId;
 use super::schedule::TickSet;
 use super::ship::Body;
-use super::ship::ShipDestroyed;
-use super::survivors::{Lost, Rescued};
+use super::enemies::{Enemy, EnemyKind};
+use super::gates::{Switch, SwitchThrown};
+use super::soft_rock::RockBroken;
+use super::shots::{Shot, ShotFired, ShotPopped};
 use super::survivors::{Survivor, SurvivorState};
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -28,6 +31,12 @@ pub struct GameView {
     pub gems: Vec<Vec2>,
     /// Checkpoints and whether the ship has reached each.
     pub checkpoints: Vec<(Vec2, bool)>,
+    /// Switches and whether each has been thrown.
+    pub switches: Vec<(Vec2, bool)>,
+    /// Live enemies: kind, position and facing (radians; a turret faces the ship).
+    pub enemies: Vec<(EnemyKind, Vec2, f32)>,
+    /// Enemy shots in flight.
+    pub shots: Vec<Vec2>,
     /// `None` on a sandbox level (format 1).
     pub result: Option<LevelResult>,
     /// What happened this tick (for sound).
@@ -43,6 +52,13 @@ pub struct TickReport {
     pub ships_destroyed: u32,
     pub missiles_launched: u32,
     pub missiles_exploded: u32,
+    pub enemies_destroyed: u32,
+    pub shots_fired: u32,
+    /// Shots that hit the ship.
+    pub shots_hit: u32,
+    pub switches_thrown: u32,
+    /// Soft-rock pixels blasts broke.
+    pub rock_broken: u32,
     pub finished: Option<Outcome>,
 }
 
@@ -52,21 +68,26 @@ pub fn install(world: &mut World, schedule: &mut Schedule) {
     schedule.add_systems(report.in_set(TickSet::Field));
 }
 
-fn report(
+pub(super) fn report(
     mut out: ResMut<TickReport>,
-    mut rescued: MessageReader<Rescued>,
-    mut lost: MessageReader<Lost>,
-    mut destroyed: MessageReader<ShipDestroyed>,
+    mut events: TickEvents,
     mut finished: MessageReader<Finished>,
-    mut exploded: MessageReader<Exploded>,
-    mut launched: MessageReader<Launched>,
+    (mut launched, mut exploded): (MessageReader<Launched>, MessageReader<Exploded>),
+    (mut fired, mut popped): (MessageReader<ShotFired>, MessageReader<ShotPopped>),
+    (mut switches, mut rock): (MessageReader<SwitchThrown>, MessageReader<RockBroken>),
 ) {
+    let n = events.count();
     *out = TickReport {
-        rescued: rescued.read().count() as u32,
-        lost: lost.read().count() as u32,
-        ships_destroyed: destroyed.read().count() as u32,
+        rescued: n.rescued,
+        lost: n.lost,
+        ships_destroyed: n.ships_lost,
         missiles_launched: launched.read().count() as u32,
         missiles_exploded: exploded.read().count() as u32,
+        enemies_destroyed: n.enemies_destroyed,
+        shots_fired: fired.read().count() as u32,
+        shots_hit: popped.read().filter(|p| p.hit.is_some()).count() as u32,
+        switches_thrown: switches.read().count() as u32,
+        rock_broken: rock.read().map(|r| r.pixels as u32).sum(),
         finished: finished.read().last().map(|f| f.outcome),
     };
 }
@@ -97,6 +118,23 @@ impl Game {
         let mut q = world.query::<(&StableId, &Checkpoint, &Body)>();
         let mut checkpoints: Vec<_> = q.iter(world).map(|(id, c, b)| (*id, (b.pos, c.reached))).collect();
         checkpoints.sort_by_key(|(id, _)| *id);
+        let mut q = world.query::<(&StableId, &Switch, &Body)>();
+        let mut switches: Vec<_> = q.iter(world).map(|(id, s, b)| (*id, (b.pos, s.thrown))).collect();
+        switches.sort_by_key(|(id, _)| *id);
+        let ship = {
+            let mut q = world.query::<(&StableId, &Body, &super::Ship)>();
+            q.iter(world).min_by_key(|(id, ..)| **id).map(|(_, b, _)| b.pos)
+        };
+        let mut q = world.query::<(&StableId, &Enemy, &Body)>();
+        let mut enemies: Vec<_> = q
+            .iter(world)
+            .filter(|(_, e, _)| e.alive)
+            .map(|(id, e, b)| (*id, (e.kind, b.pos, facing(e, b, ship))))
+            .collect();
+        enemies.sort_by_key(|(id, _)| *id);
+        let mut q = world.query::<(&StableId, &Shot, &Body)>();
+        let mut shots: Vec<_> = q.iter(world).map(|(id, _, b)| (*id, b.pos)).collect();
+        shots.sort_by_key(|(id, _)| *id);
         let mut q = world.query::<&Goal>();
         let result = q.iter(world).next().map(|g| LevelResult::of(g, tick));
         GameView {
@@ -105,8 +143,20 @@ impl Game {
             missiles: missiles.into_iter().map(|(_, m)| m).collect(),
             gems: gems.into_iter().map(|(_, g)| g).collect(),
             checkpoints: checkpoints.into_iter().map(|(_, c)| c).collect(),
+            switches: switches.into_iter().map(|(_, s)| s).collect(),
+            enemies: enemies.into_iter().map(|(_, e)| e).collect(),
+            shots: shots.into_iter().map(|(_, s)| s).collect(),
             result,
             report: *world.resource::<TickReport>(),
         }
     }
+}
+
+/// Which way an enemy is drawn facing: a turret toward the ship, a crawler along its walk.
+fn facing(enemy: &Enemy, body: &Body, ship: Option<Vec2>) -> f32 {
+    let look = match enemy.kind {
+        EnemyKind::Turret => ship.map_or(Vec2::ZERO, |s| s - body.pos),
+        EnemyKind::Crawler => body.vel,
+    };
+    libm::atan2f(look.y, look.x)
 }

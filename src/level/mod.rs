@@ -11,7 +11,7 @@ use std::path::Path;
 
 pub use error::{LevelError, LevelErrors};
 pub use locate::{Locations, TextPos, locate};
-pub use raster::{lattice_points, rasterise_walls};
+pub use raster::{lattice_points, rasterise_soft_rock, rasterise_walls};
 pub use schema::{Base, Emitter, EntitySpec, LEVEL_VERSION, LevelFile, Pool, Shape, WallShape};
 
 use crate::field::WallMap;
@@ -23,6 +23,8 @@ use error::Problems;
 pub struct Level {
     pub file: LevelFile,
     pub walls: WallMap,
+    /// The soft rock among the walls: the pixels a blast can break.
+    pub soft: WallMap,
     /// xxh3 of the file's bytes: replays name the exact level they were recorded on.
     pub content_hash: u64,
     /// Where it came from, for messages.
@@ -46,8 +48,8 @@ impl Level {
         if !problems.is_empty() {
             return Err(problems.fail());
         }
-        let walls = match rasterise_walls(&file) {
-            Ok(walls) => walls,
+        let (walls, soft) = match rasterise_walls(&file).and_then(|w| Ok((w, rasterise_soft_rock(&file)?))) {
+            Ok(maps) => maps,
             Err(e) => {
                 problems.push("size", e.to_string());
                 return Err(problems.fail());
@@ -57,7 +59,7 @@ impl Level {
         validate::check_entities_in_open_space(&file, &walls, &mut problems);
         problems.into_result()?;
         let content_hash = xxhash_rust::xxh3::xxh3_64(text.as_bytes());
-        Ok(Level { file, walls, content_hash, source: source.to_string() })
+        Ok(Level { file, walls, soft, content_hash, source: source.to_string() })
     }
 
     /// Reads and parses a level file.

@@ -16,10 +16,20 @@ pub fn rasterise_walls(level: &LevelFile) -> Result<WallMap, FieldError> {
         fill_all(&mut walls);
     }
     for shape in &level.walls {
-        let wall = matches!(shape, WallShape::Solid { .. });
-        walls.fill_polygon(shape.points(), wall);
+        walls.fill_polygon(shape.points(), shape.is_wall());
     }
     Ok(walls)
+}
+
+/// The soft rock of the map: the pixels a `Soft` shape painted that no later shape painted
+/// over.
+pub fn rasterise_soft_rock(level: &LevelFile) -> Result<WallMap, FieldError> {
+    let (w, h) = level.size;
+    let mut soft = WallMap::new(w, h)?;
+    for shape in &level.walls {
+        soft.fill_polygon(shape.points(), matches!(shape, WallShape::Soft { .. }));
+    }
+    Ok(soft)
 }
 
 fn fill_all(walls: &mut WallMap) {

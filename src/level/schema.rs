@@ -10,11 +10,16 @@
 //!     walls: [
 //!         Carve(points: [(40, 40), (1240, 40), (1240, 680), (40, 680)]),
 //!         Solid(points: [(600, 300), (700, 300), (650, 420)]),
+//!         Soft(points: [(900, 600), (960, 600), (960, 680), (900, 680)]),  // breaks in a blast
+//!         Gate(name: "east", points: [(1000, 500), (1010, 500), (1010, 680), (1000, 680)]),
 //!     ],
 //!     ship_start: (200, 150),
 //!     pools: [(material: "water", shape: Rect(min: (800, 500), max: (1200, 670)), spacing: 4.0)],
-//!     emitters: [(material: "magma", pos: (100, 60), velocity: (30, 0), rate: 20.0)],
+//!     emitters: [(material: "water", pos: (100, 60), velocity: (30, 0), rate: 20.0,
+//!                 name: Some("spring"), start_tick: 4294967295)],         // off until switched
 //!     entities: [Survivor(pos: (900, 480)), Gem(pos: (640, 300)), Checkpoint(pos: (700, 200)),
+//!                Turret(pos: (600, 200)), Crawler(pos: (400, 660)),
+//!                Switch(pos: (300, 200), gates: ["east"], vents: ["spring"]),
 //!                Exit(pos: (100, 120))],                             // format 2
 //! )
 //! ```
@@ -65,6 +70,19 @@ pub enum EntitySpec {
     Gem { pos: (f32, f32) },
     /// Once the ship touches it, a lost ship restarts here.
     Checkpoint { pos: (f32, f32) },
+    /// An enemy fixed in place that shoots at the ship when it is in sight.
+    Turret { pos: (f32, f32) },
+    /// An enemy that walks along the walls; it hurts the ship it touches.
+    Crawler { pos: (f32, f32) },
+    /// Thrown once by the ship or a missile touching it: opens the gates it names and turns
+    /// the vents it names on (or off, if they were running).
+    Switch {
+        pos: (f32, f32),
+        #[serde(default)]
+        gates: Vec<String>,
+        #[serde(default)]
+        vents: Vec<String>,
+    },
 }
 
 impl EntitySpec {
@@ -73,7 +91,10 @@ impl EntitySpec {
             EntitySpec::Survivor { pos }
             | EntitySpec::Exit { pos }
             | EntitySpec::Gem { pos }
-            | EntitySpec::Checkpoint { pos } => *pos,
+            | EntitySpec::Checkpoint { pos }
+            | EntitySpec::Turret { pos }
+            | EntitySpec::Crawler { pos }
+            | EntitySpec::Switch { pos, .. } => *pos,
         }
     }
 }
@@ -94,13 +115,26 @@ pub enum WallShape {
     Solid { points: Vec<(f32, f32)> },
     /// A polygon cleared to open space.
     Carve { points: Vec<(f32, f32)> },
+    /// A polygon of soft rock: wall until a blast (a missile, an explosive) breaks it into rock
+    /// particles.
+    Soft { points: Vec<(f32, f32)> },
+    /// A polygon of wall that vanishes when a switch naming it is thrown.
+    Gate { name: String, points: Vec<(f32, f32)> },
 }
 
 impl WallShape {
     pub fn points(&self) -> &[(f32, f32)] {
         match self {
-            WallShape::Solid { points } | WallShape::Carve { points } => points,
+            WallShape::Solid { points }
+            | WallShape::Carve { points }
+            | WallShape::Soft { points }
+            | WallShape::Gate { points, .. } => points,
         }
+    }
+
+    /// Whether the shape paints wall (every kind but `Carve`).
+    pub fn is_wall(&self) -> bool {
+        !matches!(self, WallShape::Carve { .. })
     }
 }
 
@@ -135,4 +169,7 @@ pub struct Emitter {
     pub start_tick: u32,
     #[serde(default)]
     pub stop_tick: Option<u32>,
+    /// A name a switch can turn it on or off by (format 2).
+    #[serde(default)]
+    pub name: Option<String>,
 }

@@ -3,7 +3,7 @@
 //! first, so a designer fixes a file in one pass.
 
 use super::error::Problems;
-use super::schema::{EntitySpec, LEVEL_VERSION, LevelFile, Shape};
+use super::schema::{EntitySpec, LEVEL_VERSION, LevelFile, Shape, WallShape};
 use crate::sim::MaterialTable;
 
 /// Smallest and largest map side accepted (the wall field refuses anything larger).
@@ -86,6 +86,50 @@ fn check_entities(level: &LevelFile, map: (f32, f32), problems: &mut Problems) {
     }
     if !level.entities.iter().any(|e| matches!(e, EntitySpec::Exit { .. })) {
         problems.push("entities", "a format-2 level needs an Exit, or it cannot be finished".to_string());
+    }
+    check_switches(level, problems);
+}
+
+/// Gate and vent names are unique, and every name a switch lists is a gate or a vent.
+fn check_switches(level: &LevelFile, problems: &mut Problems) {
+    let gates: Vec<(String, &str)> = level
+        .walls
+        .iter()
+        .enumerate()
+        .filter_map(|(i, w)| match w {
+            WallShape::Gate { name, .. } => Some((format!("walls[{i}].name"), name.as_str())),
+            _ => None,
+        })
+        .collect();
+    let vents: Vec<(String, &str)> = level
+        .emitters
+        .iter()
+        .enumerate()
+        .filter_map(|(i, e)| Some((format!("emitters[{i}].name"), e.name.as_deref()?)))
+        .collect();
+    check_unique("gate", &gates, problems);
+    check_unique("vent", &vents, problems);
+    for (i, e) in level.entities.iter().enumerate() {
+        let EntitySpec::Switch { gates: to_open, vents: to_turn, .. } = e else { continue };
+        check_named(&format!("entities[{i}].gates"), "gate", to_open, &gates, problems);
+        check_named(&format!("entities[{i}].vents"), "vent", to_turn, &vents, problems);
+    }
+}
+
+fn check_unique(what: &str, named: &[(String, &str)], problems: &mut Problems) {
+    for (i, (path, name)) in named.iter().enumerate() {
+        if named[..i].iter().any(|(_, earlier)| earlier == name) {
+            problems.push(path, format!("another {what} is already named {name:?}"));
+        }
+    }
+}
+
+fn check_named(path: &str, what: &str, names: &[String], known: &[(String, &str)], problems: &mut Problems) {
+    for (i, name) in names.iter().enumerate() {
+        if !known.iter().any(|(_, k)| k == name) {
+            let list: Vec<&str> = known.iter().map(|(_, k)| *k).collect();
+            problems.push(&format!("{path}[{i}]"), format!("no {what} is named {name:?} (named: {})", list.join(", ")));
+        }
     }
 }
 

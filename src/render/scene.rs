@@ -111,6 +111,11 @@ pub enum SpriteKind {
     Gem = 6,
     CheckpointReached = 7,
     Checkpoint = 8,
+    Turret = 9,
+    /// An enemy's shot.
+    Shot = 10,
+    Switch = 11,
+    SwitchThrown = 12,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -43,4 +43,4 @@ pub use material_load::MaterialError;
 pub use stage::{Stage, StageTimes};
 pub use state::{MAX_STATE_PARTICLES, PartDiff, SimState, StateError};
 pub use store::{BYTES_PER_PARTICLE, Handle};
-pub use world::{ParticleWorld, SpawnError};
+pub use world::{Melted, ParticleWorld, SpawnError};

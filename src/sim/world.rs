@@ -275,30 +275,64 @@ impl ParticleWorld {
     /// Clears the wall pixels in `rect` and, with `into`, fills them with particles of that
     /// material (a laser melting rock into magma); returns how many were spawned.
     pub fn melt_walls(&mut self, rect: Rect, into: Option<MaterialId>) -> usize {
+        self.melt_walls_where(rect, into, |_, _| true).spawned
+    }
+
+    /// [`ParticleWorld::melt_walls`] for only the pixels of `rect` that `meltable` accepts
+    /// (the soft rock within a blast, a gate's polygon). Nothing changes, and no field is
+    /// recomputed, when no wall pixel there is meltable.
+    pub fn melt_walls_where(
+        &mut self,
+        rect: Rect,
+        into: Option<MaterialId>,
+        meltable: impl Fn(u32, u32) -> bool,
+    ) -> Melted {
         let r = into.map_or(2.0, |m| self.table.get(m).radius);
         let step = (2.0 * r).max(1.0) as u32;
-        let mut spawned = 0;
+        let mut melted = Melted::default();
         let (x1, y1) = (rect.x1.min(self.state.walls.width()), rect.y1.min(self.state.walls.height()));
         for by in (rect.y0..y1).step_by(step as usize) {
             for bx in (rect.x0..x1).step_by(step as usize) {
                 let block = Rect { x0: bx, y0: by, x1: (bx + step).min(x1), y1: (by + step).min(y1) };
-                let had_wall = (block.y0..block.y1)
-                    .any(|y| (block.x0..block.x1).any(|x| self.state.walls.is_wall(x, y)));
-                std::sync::Arc::make_mut(&mut self.state.walls).fill_rect(block, false);
+                let cleared = self.clear_block(block, &meltable);
+                let had_wall = cleared > 0;
+                melted.pixels += cleared;
                 let centre =
                     Vec2::new((block.x0 + block.x1) as f32 * 0.5, (block.y0 + block.y1) as f32 * 0.5);
                 if let Some(m) = into.filter(|_| had_wall)
                     && self.spawn(m, centre, Vec2::ZERO).is_ok()
                 {
-                    spawned += 1;
+                    melted.spawned += 1;
                 }
             }
+        }
+        if melted.pixels == 0 {
+            return melted;
         }
         self.field.update_window(&self.state.walls, rect);
         let (w, h) = (self.state.walls.width(), self.state.walls.height());
         self.tiles.update(&self.field, rect.grow_clipped(self.field.max_dist(), w, h));
         self.wake_all();
-        spawned
+        melted
+    }
+
+    /// Clears the meltable wall pixels of `block`; returns how many there were.
+    fn clear_block(&mut self, block: Rect, meltable: &impl Fn(u32, u32) -> bool) -> usize {
+        let pixels = |walls: &WallMap| {
+            (block.y0..block.y1)
+                .flat_map(move |y| (block.x0..block.x1).map(move |x| (x, y)))
+                .filter(|&(x, y)| walls.is_wall(x, y) && meltable(x, y))
+                .collect::<Vec<_>>()
+        };
+        let melt = pixels(&self.state.walls);
+        if melt.is_empty() {
+            return 0;
+        }
+        let walls = std::sync::Arc::make_mut(&mut self.state.walls);
+        for &(x, y) in &melt {
+            walls.set(x, y, false);
+        }
+        melt.len()
     }
 
     pub fn set_walls(&mut self, walls: WallMap) {
@@ -421,4 +455,11 @@ impl ParticleWorld {
     pub fn handle_at(&self, slot: usize) -> Option<Handle> {
         self.state.particles.handle.get(slot).map(|&i| self.state.particles.handles.handle_of_index(i))
     }
+}
+
+/// What [`ParticleWorld::melt_walls_where`] did: wall pixels cleared, particles spawned.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Melted {
+    pub pixels: usize,
+    pub spawned: usize,
 }

@@ -41,3 +41,31 @@ pub fn scripted_input(tick: u64, phase: u64) -> InputFrame {
         buttons: if (tick / 30).is_multiple_of(2) { magmaflow::input::button::FIRE } else { 0 },
     }
 }
+
+/// A game on a closed 240 x 200 box of format 2: `walls` added after the carved box, `entities`
+/// and `pools` as the insides of their RON lists.
+pub fn box_game(ship: (f32, f32), walls: &str, entities: &str, pools: &str) -> Game {
+    box_game_with_emitters(ship, walls, entities, pools, "")
+}
+
+/// [`box_game`] with `emitters` as the inside of the level's emitter list.
+pub fn box_game_with_emitters(ship: (f32, f32), walls: &str, entities: &str, pools: &str, emitters: &str) -> Game {
+    let text = format!(
+        "(version: 2, name: \"box\", size: (240, 200), base: Solid,
+          walls: [Carve(points: [(8, 8), (232, 8), (232, 192), (8, 192)]), {walls}],
+          ship_start: ({}, {}), pools: [{pools}], emitters: [{emitters}], entities: [{entities}])",
+        ship.0, ship.1
+    );
+    let level = Level::parse(&text, "box.ron", &materials()).expect("the test level is valid");
+    Game::new(&level, materials())
+}
+
+/// `f` run on a pool of `threads` threads.
+pub fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool").install(f)
+}
+
+/// A level of the regression corpus (`tests/replays/levels/NAME`).
+pub fn corpus_level(name: &str) -> Level {
+    Level::load(&repo_path(&format!("tests/replays/levels/{name}")), &materials()).expect("the corpus level loads")
+}

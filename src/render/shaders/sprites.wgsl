@@ -119,8 +119,33 @@ fn fs_main(v: VOut) -> @location(0) vec4<f32> {
             acc = over(acc, vec3<f32>(0.75, 0.75, 0.78), coverage(post));
             acc = over(acc, color, coverage(flag));
         }
+        case 9u: {
+            // Turret: an armoured dome with its barrel along +x (toward the ship).
+            let dome = sd_circle(p, 0.62);
+            let barrel = sd_segment(p, vec2<f32>(0.0, 0.0), vec2<f32>(1.0, 0.0), 0.16);
+            acc = over(acc, vec3<f32>(0.45, 0.42, 0.45), coverage(barrel));
+            acc = over(acc, vec3<f32>(0.7, 0.16, 0.18), coverage(dome));
+            acc = over(acc, vec3<f32>(1.0, 0.85, 0.3), coverage(sd_circle(p, 0.22)));
+        }
+        case 11u, 12u: {
+            // Switch: a lever on a plate, leaning left and amber until thrown (12: right, green).
+            let thrown = v.kind == 12u;
+            let tip = select(vec2<f32>(-0.55, -0.6), vec2<f32>(0.55, -0.6), thrown);
+            let plate = sd_box(p - vec2<f32>(0.0, 0.55), vec2<f32>(0.75, 0.2), 0.05);
+            let lever = sd_segment(p, vec2<f32>(0.0, 0.4), tip, 0.12);
+            let color = select(vec3<f32>(1.0, 0.7, 0.2), vec3<f32>(0.35, 1.0, 0.55), thrown);
+            acc = over(acc, vec3<f32>(0.55, 0.55, 0.6), coverage(plate));
+            acc = over(acc, color, coverage(lever));
+            acc = over(acc, color, coverage(sd_circle(p - tip, 0.2)));
+        }
+        case 10u: {
+            // Enemy shot: a hot pink-orange ball with a glow.
+            let ball = sd_circle(p, 0.45);
+            acc = over(acc, vec3<f32>(1.0, 0.35, 0.5), smoothstep(0.55, 0.0, ball) * 0.6);
+            acc = over(acc, vec3<f32>(1.0, 0.8, 0.6), coverage(ball));
+        }
         default: {
-            // Enemy: spiky red blob with one eye.
+            // Enemy (a crawler): spiky red blob with one eye.
             let a = atan2(p.y, p.x);
             let spiky = length(p) - (0.72 + 0.2 * cos(a * 8.0));
             acc = over(acc, vec3<f32>(0.85, 0.12, 0.2), coverage(spiky));
