@@ -78,7 +78,7 @@ fn the_game_hash_is_the_same_on_1_and_3_threads() {
 }
 
 #[test]
-fn the_hash_is_the_same_on_1_2_and_3_threads_with_enemies_missiles_and_explosions() {
+fn the_hash_is_the_same_on_1_2_and_3_threads_with_enemies_missiles_lasers_and_explosions() {
     let level = common::corpus_level("turret_cave.ron");
     let on = |threads: usize| {
         common::on_threads(threads, || {
@@ -105,8 +105,9 @@ fn the_hash_is_the_same_on_1_2_and_3_threads_with_enemies_missiles_and_explosion
 #[test]
 fn the_hash_is_the_same_on_1_2_and_3_threads_as_soft_rock_breaks_and_a_gate_opens() {
     let level = common::corpus_level("gate_cave.ron");
-    let script = std::fs::read_to_string(common::repo_path("tests/replays/08_soft_rock_and_a_gate.inputs.ron"))
-        .expect("the corpus script");
+    let script =
+        std::fs::read_to_string(common::repo_path("tests/replays/08_soft_rock_and_a_gate.inputs.ron"))
+            .expect("the corpus script");
     let frames = magmaflow::replay::parse_script(&script, "08.inputs.ron").expect("a valid script");
     let on = |threads: usize| {
         common::on_threads(threads, || {
@@ -128,12 +129,16 @@ fn the_hash_is_the_same_on_1_2_and_3_threads_as_soft_rock_breaks_and_a_gate_open
 }
 
 /// The corpus case's approach (drift into the turret's range, hover while it shoots), then
-/// circling and firing.
+/// circling with the laser on for three seconds, then circling and firing.
 fn into_range_then_circle(tick: u64) -> magmaflow::input::InputFrame {
     let hover = |move_x| magmaflow::input::InputFrame { move_x, move_y: -17, ..Default::default() };
     match tick {
         0..30 => hover(80),
         30..240 => hover(0),
+        240..420 => magmaflow::input::InputFrame {
+            buttons: magmaflow::input::button::LASER,
+            ..common::scripted_input(tick, 0)
+        },
         _ => common::scripted_input(tick, 0),
     }
 }

@@ -8,7 +8,7 @@
 mod common;
 
 use magmaflow::game::{
-    Cause, CRAWLER_RADIUS, Destroyer, EnemyDestroyed, EnemyKind, EntityHit, EntityKind, Game, Lost,
+    CRAWLER_RADIUS, Cause, Destroyer, EnemyDestroyed, EnemyKind, EntityHit, EntityKind, Game, Lost,
     SHOT_HEAT, ShotFired, ShotPopped,
 };
 use magmaflow::input::{InputFrame, button};
@@ -146,7 +146,8 @@ fn a_crawler_dropped_in_the_air_falls_and_takes_hold() {
 #[test]
 fn magma_destroys_an_enemy_through_its_interactors() {
     let magma = "(material: \"magma\", shape: Rect(min: (60, 150), max: (180, 190)), spacing: 4.0)";
-    let mut game = common::box_game((40.0, 40.0), "", "Crawler(pos: (120, 186)), Exit(pos: (40, 150))", magma);
+    let mut game =
+        common::box_game((40.0, 40.0), "", "Crawler(pos: (120, 186)), Exit(pos: (40, 150))", magma);
     let mut log = Log::default();
     run(&mut game, 600, neutral, &mut log);
     assert_eq!(log.destroyed.len(), 1, "ten seconds in magma");

@@ -108,7 +108,7 @@ fn each_shipped_level_hashes_as_pinned_at_tick_600() {
     // Re-mint after a deliberate change to the simulation or the game (print the new values
     // with `magmaflow play --headless --ticks 600 --stats-json LEVEL`), and say why in the
     // commit: an unexplained change here is a determinism or behaviour regression.
-    let pinned = [("01_water_cave.ron", "c4e94bd188f02547"), ("02_magma_cave.ron", "8ac0383faa3732c1")];
+    let pinned = [("01_water_cave.ron", "0f43e477d95d570a"), ("02_magma_cave.ron", "a108f803a2fb1894")];
     for (level, hash) in pinned {
         let mut game = common::shipped_game(level);
         for _ in 0..600 {

@@ -1,7 +1,8 @@
 //! Walls that change in play, driven through `Game::step` on the test box: soft rock that a
 //! missile's blast or a chain of explosives breaks (and solid rock that no blast breaks), and
 //! switches, thrown through their interactors by the ship or a missile, that open their gates
-//! and turn their vents on or off.
+//! and turn their vents on or off; and the laser, whose beam the distance field stops, which
+//! melts soft rock into magma and the ice in its path into water.
 
 mod common;
 
@@ -22,7 +23,8 @@ fn fire_right() -> InputFrame {
 /// Wall pixels inside and outside the rectangle x0..x1 x y0..y1.
 fn walls_split(game: &Game, (x0, x1, y0, y1): (u32, u32, u32, u32)) -> (usize, usize) {
     let map = game.walls();
-    let inside = (y0..y1).flat_map(|y| (x0..x1).map(move |x| (x, y))).filter(|&(x, y)| map.is_wall(x, y)).count();
+    let inside =
+        (y0..y1).flat_map(|y| (x0..x1).map(move |x| (x, y))).filter(|&(x, y)| map.is_wall(x, y)).count();
     (inside, map.wall_count() - inside)
 }
 
@@ -121,7 +123,8 @@ fn fly_right(_: u32) -> InputFrame {
 
 #[test]
 fn a_switch_the_ship_touches_opens_its_gate_and_starts_its_vent_once() {
-    let spring = "(material: \"water\", pos: (200, 30), velocity: (0, 40), rate: 120.0, name: Some(\"spring\"),
+    let spring =
+        "(material: \"water\", pos: (200, 30), velocity: (0, 40), rate: 120.0, name: Some(\"spring\"),
                    start_tick: 4294967295)";
     let mut game = switch_level("Switch(pos: (80, 186), gates: [\"east\"], vents: [\"spring\"])", spring);
     assert_eq!(walls_split(&game, GATE_RECT).0, 8 * 184, "the gate is wall until thrown");
@@ -131,10 +134,34 @@ fn a_switch_the_ship_touches_opens_its_gate_and_starts_its_vent_once() {
     assert_eq!(water(&game), 0, "the spring is off until its switch is thrown");
     run(&mut game, 180, fly_right, &mut log);
     assert_eq!(log.thrown.len(), 1, "the switch is thrown once however long the ship leans on it");
-    assert!(log.hits.iter().any(|h| h.with(EntityKind::Switch).is_some_and(|(_, _, k)| k == EntityKind::Ship)));
+    assert!(
+        log.hits.iter().any(|h| h.with(EntityKind::Switch).is_some_and(|(_, _, k)| k == EntityKind::Ship))
+    );
     assert_eq!(walls_split(&game, GATE_RECT).0, 0, "the whole gate opened");
     assert!(water(&game) > 100, "the spring runs once switched on, {} water", water(&game));
     assert_eq!(game.view().switches, vec![(glam::Vec2::new(80.0, 186.0), true)]);
+}
+
+#[test]
+fn a_gate_holds_back_its_pool_until_the_switch_opens_it() {
+    let pool = "(material: \"water\", shape: Rect(min: (162, 110), max: (230, 190)), spacing: 4.0)";
+    let entities = format!("Switch(pos: (80, 186), gates: [\"east\"]), {EXIT}");
+    let mut game = common::box_game_with_emitters((30.0, 180.0), GATE, &entities, pool, "");
+    let water_left = |game: &mut Game| game.stats().particles.by_material["water"].bbox.expect("water")[0];
+    let mut log = Log::default();
+    run(&mut game, 120, |_| InputFrame::NEUTRAL, &mut log);
+    assert!(
+        water_left(&mut game) >= 158.0,
+        "the shut gate holds the pool, left edge {}",
+        water_left(&mut game)
+    );
+    run(&mut game, 240, fly_right, &mut log);
+    assert_eq!(log.thrown.len(), 1);
+    assert!(
+        water_left(&mut game) < 100.0,
+        "the pool drained through the open gate, left edge {}",
+        water_left(&mut game)
+    );
 }
 
 #[test]
@@ -144,11 +171,73 @@ fn a_missile_throws_a_switch_and_a_running_vent_stops() {
     let mut log = Log::default();
     run(&mut game, 60, |t| if t == 0 { fire_right() } else { InputFrame::NEUTRAL }, &mut log);
     assert_eq!(log.thrown.len(), 1, "the missile threw the switch");
-    assert!(log.hits.iter().any(|h| h.with(EntityKind::Switch).is_some_and(|(_, _, k)| k == EntityKind::Missile)));
-    assert!(!log.hits.iter().any(|h| h.with(EntityKind::Switch).is_some_and(|(_, _, k)| k == EntityKind::Ship)));
+    assert!(
+        log.hits.iter().any(|h| h.with(EntityKind::Switch).is_some_and(|(_, _, k)| k == EntityKind::Missile))
+    );
+    assert!(
+        !log.hits.iter().any(|h| h.with(EntityKind::Switch).is_some_and(|(_, _, k)| k == EntityKind::Ship))
+    );
     let stopped_at = water(&game);
     assert!(stopped_at > 0, "the tap ran until then");
     run(&mut game, 60, |_| InputFrame::NEUTRAL, &mut log);
     assert_eq!(water(&game), stopped_at, "the tap emits nothing once its switch is thrown");
     assert_eq!(walls_split(&game, GATE_RECT).0, 8 * 184, "a gate no switch names stays shut");
+}
+
+fn laser_right(_: u32) -> InputFrame {
+    InputFrame { aim_x: 127, buttons: button::LASER, ..InputFrame::NEUTRAL }
+}
+
+fn count(game: &Game, material: &str) -> u32 {
+    let table = game.particles().table();
+    game.particles().count_by_material()[table.id(material).expect("a known material").index()]
+}
+
+#[test]
+fn the_laser_stops_at_the_wall_and_melts_soft_rock_into_magma() {
+    let mut game = common::box_game((40.0, 100.0), &dividing_wall("Soft"), EXIT, "");
+    let (soft_before, other_before) = walls_split(&game, DIVIDER);
+    let mut log = Log::default();
+    run(&mut game, 8, laser_right, &mut log);
+    let beam = game.view().lasers;
+    assert_eq!(beam.len(), 1, "one beam while the laser is held");
+    let (from, to) = beam[0];
+    assert!(
+        (from.y - to.y).abs() < 1.0 && (100.0..125.0).contains(&to.x),
+        "it ends on the wall: {from} -> {to}"
+    );
+    run(&mut game, 112, laser_right, &mut log);
+    let (soft_after, other_after) = walls_split(&game, DIVIDER);
+    assert!(soft_after < soft_before, "the beam melted soft rock ({soft_before} -> {soft_after})");
+    assert!(count(&game, "magma") > 0, "into magma");
+    assert_eq!(other_after, other_before, "and nothing but soft rock");
+    assert!(game.ship_heat() > 0.0, "firing the laser heats the ship");
+    run(&mut game, 1, |_| InputFrame::NEUTRAL, &mut log);
+    assert!(game.view().lasers.is_empty(), "the beam is gone once the button is released");
+}
+
+#[test]
+fn the_laser_leaves_solid_rock_whole() {
+    let mut game = common::box_game((40.0, 100.0), &dividing_wall("Solid"), EXIT, "");
+    let before = game.walls().wall_count();
+    let mut log = Log::default();
+    run(&mut game, 120, laser_right, &mut log);
+    assert_eq!(game.walls().wall_count(), before);
+    assert_eq!(count(&game, "magma"), 0);
+}
+
+#[test]
+fn the_laser_melts_the_ice_in_its_path_and_only_there() {
+    let ice = "(material: \"ice\", shape: Rect(min: (80, 92), max: (96, 108)), spacing: 4.0)";
+    let mut game = common::box_game((40.0, 100.0), "", EXIT, ice);
+    let ice_before = count(&game, "ice");
+    let mut log = Log::default();
+    run(&mut game, 20, |_| InputFrame::NEUTRAL, &mut log);
+    assert_eq!(count(&game, "ice"), ice_before, "ice left alone stays ice");
+    run(&mut game, 180, laser_right, &mut log);
+    let left = count(&game, "ice");
+    assert!(left <= ice_before * 3 / 4, "the beam melted the ice in its path: {left} of {ice_before} left");
+    assert!(left >= ice_before / 4, "and only there: {left} of {ice_before} left");
+    let melt = count(&game, "water") + count(&game, "steam");
+    assert!(melt > 0, "into water, which the beam goes on to boil");
 }

@@ -39,6 +39,19 @@ const SHOT_SPRITE_RADIUS: f32 = 5.0;
 const GEM_SPRITE_RADIUS: f32 = 7.0;
 const CHECKPOINT_SPRITE_RADIUS: f32 = 12.0;
 const SWITCH_SPRITE_RADIUS: f32 = 9.0;
+const BEAM_DOT_RADIUS: f32 = 3.0;
+const BEAM_DOT_STEP: f32 = 3.0;
+
+/// A laser beam drawn as glowing dots a few px apart from the nose to where it ends.
+fn beam_dots(from: glam::Vec2, to: glam::Vec2) -> impl Iterator<Item = Sprite> {
+    let n = (from.distance(to) / BEAM_DOT_STEP).ceil().max(1.0) as u32;
+    (0..=n).map(move |i| Sprite {
+        pos: from.lerp(to, i as f32 / n as f32).to_array(),
+        angle: 0.0,
+        kind: SpriteKind::Beam,
+        radius: BEAM_DOT_RADIUS,
+    })
+}
 
 /// The HUD line for a result: what is left to do, or how the level ended.
 fn result_message(result: Option<&LevelResult>) -> String {
@@ -121,8 +134,7 @@ impl SceneBuilder {
         let count = map.wall_count();
         let walls_changed = !self.walls_sent || count != self.walls_counted;
         if walls_changed {
-            self.walls.clear();
-            self.walls.extend(map.bits().iter().map(|&wall| wall as u8));
+            game.wall_looks(&mut self.walls);
             (self.walls_sent, self.walls_counted) = (true, count);
         }
         let world = game.particles();
@@ -203,6 +215,9 @@ impl SceneBuilder {
             kind: SpriteKind::Shot,
             radius: SHOT_SPRITE_RADIUS,
         }));
+        for (from, to) in &view.lasers {
+            self.sprites.extend(beam_dots(*from, *to));
+        }
         let paused = game.paused();
         let time = game.tick() as f32 / crate::game::TICK_HZ as f32;
         let mut scene = FrameScene::new(WallImage { width: w, height: h, bytes: &self.walls, walls_changed });

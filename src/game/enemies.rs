@@ -91,10 +91,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
     }
     schedule.add_systems((
         crawl.in_set(TickSet::Prepare).after(super::ship::ship_motion).before(super::missiles::fly),
-        contact_heat
-            .in_set(TickSet::Rules)
-            .after(super::shots::shot_hits)
-            .before(super::rules::overheat),
+        contact_heat.in_set(TickSet::Rules).after(super::shots::shot_hits).before(super::rules::overheat),
         damage
             .in_set(TickSet::Rules)
             .after(super::missiles::explode)

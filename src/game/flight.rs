@@ -83,6 +83,9 @@ mod tests {
         assert!((libm::atan2f(turned.y, turned.x) - 0.1).abs() < 1e-5);
         assert!((turned.length() - 100.0).abs() < 1e-3);
         let aimed = steer(vel, Vec2::ZERO, Vec2::new(50.0, 1.0), 0.1);
-        assert!((libm::atan2f(aimed.y, aimed.x) - libm::atan2f(1.0, 50.0)).abs() < 1e-5, "a small turn is made whole");
+        assert!(
+            (libm::atan2f(aimed.y, aimed.x) - libm::atan2f(1.0, 50.0)).abs() < 1e-5,
+            "a small turn is made whole"
+        );
     }
 }

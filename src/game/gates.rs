@@ -105,7 +105,10 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
         let wiring = Wiring {
             at: Vec2::new(pos.0, pos.1),
             gates: to_open.iter().filter_map(|n| gates.iter().position(|(g, _)| g == n)).collect(),
-            vents: to_turn.iter().filter_map(|n| vents.iter().find(|(v, _)| v == n).map(|(_, id)| *id)).collect(),
+            vents: to_turn
+                .iter()
+                .filter_map(|n| vents.iter().find(|(v, _)| v == n).map(|(_, id)| *id))
+                .collect(),
         };
         let switch = (Switch { thrown: false }, wiring);
         spawn_standing(world, Vec2::new(pos.0, pos.1), SWITCH_RING, EntityKind::Switch, switch);
@@ -117,10 +120,24 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
     ));
 }
 
+/// Marks the gates still shut as 3 in `looks` (one byte a pixel, row by row).
+pub(super) fn paint(world: &World, looks: &mut [u8]) {
+    let walls = world.resource::<Particles>().0.walls();
+    for gate in &world.resource::<Gates>().0 {
+        let r = gate.rect;
+        for (x, y) in (r.y0..r.y1).flat_map(|y| (r.x0..r.x1).map(move |x| (x, y))) {
+            if gate.contains(x, y) && walls.is_wall(x, y) {
+                looks[(y * walls.width() + x) as usize] = 3;
+            }
+        }
+    }
+}
+
 /// The named vents' ids: the particle feature spawned one vent per level emitter, in order.
 fn vent_ids(world: &mut World, level: &Level) -> Vec<(String, StableId)> {
     let mut q = world.query::<(&StableId, &EntityKind)>();
-    let mut ids: Vec<StableId> = q.iter(world).filter(|(_, k)| **k == EntityKind::Vent).map(|(id, _)| *id).collect();
+    let mut ids: Vec<StableId> =
+        q.iter(world).filter(|(_, k)| **k == EntityKind::Vent).map(|(id, _)| *id).collect();
     ids.sort();
     level.file.emitters.iter().zip(ids).filter_map(|(e, id)| Some((e.name.clone()?, id))).collect()
 }

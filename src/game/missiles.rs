@@ -12,6 +12,8 @@ use bevy_ecs::prelude::*;
 use glam::Vec2;
 
 use super::EntityKind;
+use super::enemies::Enemy;
+use super::flight::{MAGMA_DRAG, Media, fly_straight, steer};
 use super::interactors::{EntityHit, Interactors, Touched};
 use super::particles::Particles;
 use super::resources::{IdAllocator, StableId, TickInput};
@@ -19,10 +21,8 @@ use super::rules::ShipHeat;
 use super::schedule::TickSet;
 use super::ship::{Body, MAX_SPEED, SHIP_RADIUS, Ship};
 use super::state::{StateComponent, StateRegistry};
-use crate::input::button;
-use super::enemies::Enemy;
-use super::flight::{Media, MAGMA_DRAG, fly_straight, steer};
 use crate::field::SignedField;
+use crate::input::button;
 
 pub const MISSILE_SPEED: f32 = 600.0;
 pub const MISSILE_RADIUS: f32 = 3.0;

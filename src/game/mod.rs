@@ -9,6 +9,7 @@ mod goal;
 mod hash;
 mod interactors;
 mod items;
+mod laser;
 mod missiles;
 mod particles;
 mod resources;
@@ -26,12 +27,12 @@ use bevy_ecs::prelude::*;
 use glam::Vec2;
 
 pub use enemies::{CRAWLER_RADIUS, Destroyer, Enemy, EnemyDestroyed, EnemyKind, TURRET_RADIUS};
+pub use gates::{Switch, SwitchThrown};
 pub use goal::{Exit, Finished, Goal, LevelResult, MAX_LOST, Outcome};
 pub use hash::{StateHasher, canonical_bits};
 pub use interactors::{EntityHit, Heated, Interactors, Touched};
-pub use gates::{Switch, SwitchThrown};
 pub use items::{Checkpoint, CheckpointReached, Gem, GemCollected};
-pub use soft_rock::{BREAK_RADIUS, RockBroken};
+pub use laser::{Beam, LASER_RANGE};
 pub use missiles::{Exploded, Launched, Launcher, MISSILE_SPEED, Missile};
 pub use particles::{Emitter, Particles};
 pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInput};
@@ -39,6 +40,7 @@ pub use rules::ShipHeat;
 pub use schedule::{Tick, TickSet, new_tick_schedule};
 pub use ship::{Body, SHIP_RADIUS, Ship, ShipDestroyed, SpawnPoint};
 pub use shots::{SHOT_HEAT, Shot, ShotFired, ShotPopped};
+pub use soft_rock::{BREAK_RADIUS, RockBroken};
 pub use state::{ColumnSnapshot, GameState, StateComponent, StateDiff, StateRegistry};
 pub use stats::{EntityStats, MaterialStats, ParticleStats, Stats};
 pub use survivors::{Cause, Lost, Rescued, SURVIVOR_RADIUS, Survivor, SurvivorState};
@@ -109,6 +111,7 @@ impl Game {
         interactors::install(&mut world, &mut schedule);
         rules::install(&mut world, &mut schedule);
         missiles::install(&mut world, &mut schedule);
+        laser::install(&mut world, &mut schedule);
         enemies::install(&mut world, &mut schedule, level);
         shots::install(&mut world, &mut schedule);
         survivors::install(&mut world, &mut schedule, level);
@@ -167,6 +170,15 @@ impl Game {
 
     pub fn walls(&self) -> &crate::field::WallMap {
         self.particles().walls()
+    }
+
+    /// Each wall pixel as the renderer shows it, row by row: 0 open, 1 rock, 2 soft rock (a
+    /// blast breaks it), 3 a gate (a switch opens it).
+    pub fn wall_looks(&self, looks: &mut Vec<u8>) {
+        looks.clear();
+        looks.extend(self.walls().bits().iter().map(|&wall| wall as u8));
+        soft_rock::paint(&self.world, looks);
+        gates::paint(&self.world, looks);
     }
 
     /// The particle world, read-only (rendering, audio, stats).

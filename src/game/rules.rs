@@ -12,11 +12,11 @@ use glam::Vec2;
 use super::flight::touches;
 use super::interactors::{Heated, Touched};
 use super::particles::Particles;
-use crate::sim::MaterialId;
 use super::resources::{StableId, TICK_DT};
 use super::schedule::TickSet;
 use super::ship::{Body, Ship, ShipDestroyed, SpawnPoint};
 use super::state::{StateComponent, StateRegistry};
+use crate::sim::MaterialId;
 
 /// Gauge per unit of heat received by the interactors (full gauge = 1).
 pub const HEAT_TO_GAUGE: f32 = 0.002;

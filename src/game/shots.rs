@@ -58,9 +58,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule) {
     MessageRegistry::register_message::<ShotPopped>(world);
     schedule.add_systems((
         fire.in_set(TickSet::Prepare).after(super::enemies::crawl).before(super::missiles::fly),
-        fly.in_set(TickSet::Prepare)
-            .after(super::missiles::fly)
-            .before(super::interactors::follow_entities),
+        fly.in_set(TickSet::Prepare).after(super::missiles::fly).before(super::interactors::follow_entities),
         shot_hits.in_set(TickSet::Rules).after(super::rules::ship_heat).before(super::rules::overheat),
     ));
 }
@@ -110,7 +108,7 @@ fn fire(
 
 /// Prepare set: shots fly straight; one that reaches a wall stops there (and pops in the rules
 /// set).
-fn fly(particles: Res<Particles>, mut shots: Query<(&mut Shot, &mut Body)>) {
+pub(super) fn fly(particles: Res<Particles>, mut shots: Query<(&mut Shot, &mut Body)>) {
     let field = particles.0.field();
     for (mut shot, mut body) in &mut shots {
         shot.age = shot.age.saturating_add(1);

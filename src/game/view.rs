@@ -7,16 +7,17 @@ use bevy_ecs::prelude::*;
 use glam::Vec2;
 
 use super::Game;
+use super::enemies::{Enemy, EnemyKind};
+use super::gates::{Switch, SwitchThrown};
 use super::goal::{Exit, Finished, Goal, LevelResult, Outcome, TickEvents};
 use super::items::{Checkpoint, Gem};
+use super::laser::Beam;
 use super::missiles::{Exploded, Launched, Missile};
 use super::resources::StableId;
 use super::schedule::TickSet;
 use super::ship::Body;
-use super::enemies::{Enemy, EnemyKind};
-use super::gates::{Switch, SwitchThrown};
-use super::soft_rock::RockBroken;
 use super::shots::{Shot, ShotFired, ShotPopped};
+use super::soft_rock::RockBroken;
 use super::survivors::{Survivor, SurvivorState};
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -37,6 +38,8 @@ pub struct GameView {
     pub enemies: Vec<(EnemyKind, Vec2, f32)>,
     /// Enemy shots in flight.
     pub shots: Vec<Vec2>,
+    /// Laser beams firing: from the nose to where each ends.
+    pub lasers: Vec<(Vec2, Vec2)>,
     /// `None` on a sandbox level (format 1).
     pub result: Option<LevelResult>,
     /// What happened this tick (for sound).
@@ -135,6 +138,10 @@ impl Game {
         let mut q = world.query::<(&StableId, &Shot, &Body)>();
         let mut shots: Vec<_> = q.iter(world).map(|(id, _, b)| (*id, b.pos)).collect();
         shots.sort_by_key(|(id, _)| *id);
+        let mut q = world.query::<(&StableId, &Beam)>();
+        let mut lasers: Vec<_> =
+            q.iter(world).filter(|(_, b)| b.on).map(|(id, b)| (*id, (b.from, b.to))).collect();
+        lasers.sort_by_key(|(id, _)| *id);
         let mut q = world.query::<&Goal>();
         let result = q.iter(world).next().map(|g| LevelResult::of(g, tick));
         GameView {
@@ -146,6 +153,7 @@ impl Game {
             switches: switches.into_iter().map(|(_, s)| s).collect(),
             enemies: enemies.into_iter().map(|(_, e)| e).collect(),
             shots: shots.into_iter().map(|(_, s)| s).collect(),
+            lasers: lasers.into_iter().map(|(_, l)| l).collect(),
             result,
             report: *world.resource::<TickReport>(),
         }

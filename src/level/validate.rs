@@ -128,7 +128,10 @@ fn check_named(path: &str, what: &str, names: &[String], known: &[(String, &str)
     for (i, name) in names.iter().enumerate() {
         if !known.iter().any(|(_, k)| k == name) {
             let list: Vec<&str> = known.iter().map(|(_, k)| *k).collect();
-            problems.push(&format!("{path}[{i}]"), format!("no {what} is named {name:?} (named: {})", list.join(", ")));
+            problems.push(
+                &format!("{path}[{i}]"),
+                format!("no {what} is named {name:?} (named: {})", list.join(", ")),
+            );
         }
     }
 }

@@ -50,6 +50,7 @@ impl MaterialLook {
 pub struct WallImage<'a> {
     pub width: u32,
     pub height: u32,
+    /// One byte a pixel: 0 open, else wall: 1 rock, 2 soft rock, 3 a gate.
     pub bytes: &'a [u8],
     /// Set by the app when the walls changed since the last frame (melting, level load). The wall
     /// texture is uploaded only then (and on the first frame or a size change).
@@ -116,6 +117,8 @@ pub enum SpriteKind {
     Shot = 10,
     Switch = 11,
     SwitchThrown = 12,
+    /// One dot of a laser beam.
+    Beam = 13,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

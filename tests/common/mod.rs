@@ -49,7 +49,13 @@ pub fn box_game(ship: (f32, f32), walls: &str, entities: &str, pools: &str) -> G
 }
 
 /// [`box_game`] with `emitters` as the inside of the level's emitter list.
-pub fn box_game_with_emitters(ship: (f32, f32), walls: &str, entities: &str, pools: &str, emitters: &str) -> Game {
+pub fn box_game_with_emitters(
+    ship: (f32, f32),
+    walls: &str,
+    entities: &str,
+    pools: &str,
+    emitters: &str,
+) -> Game {
     let text = format!(
         "(version: 2, name: \"box\", size: (240, 200), base: Solid,
           walls: [Carve(points: [(8, 8), (232, 8), (232, 192), (8, 192)]), {walls}],
@@ -67,5 +73,6 @@ pub fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
 
 /// A level of the regression corpus (`tests/replays/levels/NAME`).
 pub fn corpus_level(name: &str) -> Level {
-    Level::load(&repo_path(&format!("tests/replays/levels/{name}")), &materials()).expect("the corpus level loads")
+    Level::load(&repo_path(&format!("tests/replays/levels/{name}")), &materials())
+        .expect("the corpus level loads")
 }

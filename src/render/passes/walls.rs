@@ -54,24 +54,34 @@ impl Walls {
                 mip_level_count: 1,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::R8Unorm,
+                format: wgpu::TextureFormat::Rg8Unorm,
                 usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
                 view_formats: &[],
             });
             let view = texture.create_view(&Default::default());
             self.mask = Some((texture, view));
         }
-        // Any non-zero byte is wall; a short bitmap is padded with free space, never read past.
+        // Red: any non-zero byte is wall. Green: what kind (soft rock half, a gate full). A
+        // short bitmap is padded with free space, never read past.
         let count = (w as usize) * (h as usize);
-        let mut texels = vec![0u8; count];
-        for (t, &b) in texels.iter_mut().zip(walls.bytes.iter()) {
-            *t = if b != 0 { 255 } else { 0 };
+        let mut texels = vec![0u8; 2 * count];
+        for (t, &b) in texels.chunks_exact_mut(2).zip(walls.bytes.iter()) {
+            t[0] = if b != 0 { 255 } else { 0 };
+            t[1] = match b {
+                2 => 128,
+                3 => 255,
+                _ => 0,
+            };
         }
         if let Some((texture, _)) = &self.mask {
             queue.write_texture(
                 texture.as_image_copy(),
                 &texels,
-                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(w), rows_per_image: Some(h) },
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(2 * w),
+                    rows_per_image: Some(h),
+                },
                 texture.size(),
             );
         }

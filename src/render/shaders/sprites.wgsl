@@ -138,6 +138,12 @@ fn fs_main(v: VOut) -> @location(0) vec4<f32> {
             acc = over(acc, color, coverage(lever));
             acc = over(acc, color, coverage(sd_circle(p - tip, 0.2)));
         }
+        case 13u: {
+            // Laser beam dot: a white-hot core in a red glow.
+            let dot = sd_circle(p, 0.3);
+            acc = over(acc, vec3<f32>(1.0, 0.2, 0.15), smoothstep(1.0, 0.0, dot) * 0.5);
+            acc = over(acc, vec3<f32>(1.0, 0.9, 0.85), coverage(dot));
+        }
         case 10u: {
             // Enemy shot: a hot pink-orange ball with a glow.
             let ball = sd_circle(p, 0.45);

@@ -19,6 +19,13 @@ fn wall_at(world: vec2<f32>) -> f32 {
     return textureSampleLevel(mask, lin, uv, 0.0).r;
 }
 
+/// What kind of wall is nearest: 0 rock, 0.5 soft rock, 1 a gate (the nearest texel's).
+fn wall_kind(world: vec2<f32>) -> f32 {
+    let dims = vec2<i32>(textureDimensions(mask));
+    let texel = clamp(vec2<i32>(floor(world / frame.map_size * vec2<f32>(dims))), vec2<i32>(0), dims - 1);
+    return textureLoad(mask, texel, 0).g;
+}
+
 @fragment
 fn fs_main(v: FsIn) -> @location(0) vec4<f32> {
     let world = view_uv_to_world(v.uv);
@@ -40,5 +47,13 @@ fn fs_main(v: FsIn) -> @location(0) vec4<f32> {
     let gy = wall_at(world + vec2<f32>(0.0, e)) - wall_at(world - vec2<f32>(0.0, e));
     let lit = clamp(dot(vec2<f32>(gx, gy), vec2<f32>(0.7, 0.7)), -1.0, 1.0);
     rock = rock * (1.0 + 0.45 * lit);
+    // Soft rock (kind 0.5) is paler and cracked; a gate (kind 1) is banded steel.
+    let kind = wall_kind(world);
+    let cracks = smoothstep(0.06, 0.0, abs(fbm(world * 0.12) - 0.5));
+    let soft = vec3<f32>(0.62, 0.50, 0.36) * (0.75 + 0.4 * grain) * (1.0 - 0.55 * cracks) * (1.0 + 0.45 * lit);
+    let bands = step(0.5, fract(world.y * 0.08));
+    let gate = mix(vec3<f32>(0.30, 0.36, 0.44), vec3<f32>(0.42, 0.50, 0.60), bands) * (1.0 + 0.45 * lit);
+    rock = mix(rock, soft, smoothstep(0.25, 0.5, kind) * (1.0 - smoothstep(0.5, 0.75, kind)));
+    rock = mix(rock, gate, smoothstep(0.75, 1.0, kind));
     return vec4<f32>(mix(bg, rock, cover), 1.0);
 }

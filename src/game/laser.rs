@@ -1,0 +1,119 @@
+//! The laser: while held, a beam runs from the ship's nose along where it points until the
+//! distance field says rock (the talk's Shooter 2 lit its caves with rays marched on the field).
+//! It heats the particles along it, so ice in its path melts into water and rock into magma,
+//! and it slowly melts the soft rock where it ends into magma. It heats the ship as it fires.
+
+use bevy_ecs::prelude::*;
+use glam::Vec2;
+
+use super::particles::Particles;
+use super::resources::{StableId, TickCount, TickInput};
+use super::rules::ShipHeat;
+use super::schedule::TickSet;
+use super::ship::{Body, SHIP_RADIUS, Ship};
+use super::soft_rock::{SoftRock, break_around};
+use super::state::{StateComponent, StateRegistry};
+use crate::input::button;
+
+/// How far the beam reaches, px.
+pub const LASER_RANGE: f32 = 320.0;
+/// Energy the beam deposits per tick per px of its length, J (spread over spots `SPOT_STEP`
+/// apart).
+pub const LASER_POWER: f32 = 40.0;
+/// Heat gauge the laser costs the ship per tick held (a full gauge in about eight seconds).
+pub const LASER_SHIP_HEAT: f32 = 0.002;
+/// Radius of each heated spot, and of the soft rock melted where the beam ends, px.
+pub const SPOT_RADIUS: f32 = 4.0;
+/// Ticks between melts of the soft rock where the beam ends (it bores about 4 px each).
+pub const MELT_EVERY: u64 = 10;
+const SPOT_STEP: f32 = 6.0;
+
+/// A ship's laser this tick: on or off, and the beam from the nose to where it ends.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Beam {
+    pub on: bool,
+    pub from: Vec2,
+    pub to: Vec2,
+    /// Whether it ended on rock (not at its full range).
+    pub blocked: bool,
+}
+
+impl StateComponent for Beam {
+    const NAME: &'static str = "Beam";
+    fn floats(&self) -> Vec<f32> {
+        vec![self.from.x, self.from.y, self.to.x, self.to.y]
+    }
+}
+
+pub fn install(world: &mut World, schedule: &mut Schedule) {
+    world.resource_mut::<StateRegistry>().register::<Beam>();
+    let ships: Vec<Entity> = world.query_filtered::<Entity, With<Ship>>().iter(world).collect();
+    for ship in ships {
+        world.entity_mut(ship).insert(Beam::default());
+    }
+    schedule.add_systems((
+        aim_and_heat
+            .in_set(TickSet::Prepare)
+            .after(super::shots::fly)
+            .before(super::interactors::follow_entities),
+        melt_soft_rock
+            .in_set(TickSet::Field)
+            .after(super::soft_rock::break_soft_rock)
+            .before(super::view::report),
+    ));
+}
+
+/// Prepare set: a ship holding the laser casts its beam on the field and heats what lies on it.
+fn aim_and_heat(
+    input: Res<TickInput>,
+    mut particles: ResMut<Particles>,
+    mut ships: Query<(&StableId, &Ship, &Body, &mut Beam, &mut ShipHeat)>,
+) {
+    let on = input.0.pressed(button::LASER);
+    let mut list: Vec<_> = ships.iter_mut().collect();
+    list.sort_by_key(|(id, ..)| **id);
+    for (_, ship, body, mut beam, mut heat) in list {
+        *beam = if on { cast(&particles.0, ship, body) } else { Beam::default() };
+        if on {
+            heat.gauge += LASER_SHIP_HEAT;
+            heat_along(&mut particles.0, &beam);
+        }
+    }
+}
+
+/// The beam from the nose along the ship's heading, stopped by rock.
+fn cast(sim: &crate::sim::ParticleWorld, ship: &Ship, body: &Body) -> Beam {
+    let dir = Vec2::new(libm::cosf(ship.angle), libm::sinf(ship.angle));
+    let from = body.pos + dir * SHIP_RADIUS;
+    let reach = sim.field().march(from, from + dir * LASER_RANGE);
+    Beam { on: true, from, to: from + dir * reach, blocked: reach < LASER_RANGE }
+}
+
+/// Heats spots `SPOT_STEP` apart from the nose to the end, nearest the ship first.
+fn heat_along(sim: &mut crate::sim::ParticleWorld, beam: &Beam) {
+    let length = beam.from.distance(beam.to);
+    let spots = (length / SPOT_STEP).ceil().max(1.0) as u32;
+    for i in 0..=spots {
+        let at = beam.from.lerp(beam.to, i as f32 / spots as f32);
+        sim.heat_disc(at, SPOT_RADIUS, LASER_POWER * SPOT_STEP);
+    }
+}
+
+/// Field set: every `MELT_EVERY` ticks, the soft rock where a beam ends melts into magma.
+fn melt_soft_rock(
+    tick: Res<TickCount>,
+    mut particles: ResMut<Particles>,
+    soft: Res<SoftRock>,
+    beams: Query<(&StableId, &Beam)>,
+) {
+    if !tick.0.is_multiple_of(MELT_EVERY) {
+        return;
+    }
+    let mut ends: Vec<_> =
+        beams.iter().filter(|(_, b)| b.on && b.blocked).map(|(id, b)| (*id, b.to)).collect();
+    ends.sort_by_key(|(id, _)| *id);
+    let magma = particles.0.table().id("magma");
+    for (_, at) in ends {
+        break_around(&mut particles.0, &soft.0, at, SPOT_RADIUS + 2.0, magma);
+    }
+}
