@@ -463,3 +463,42 @@ pub struct Melted {
     pub pixels: usize,
     pub spawned: usize,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn world_with_block() -> ParticleWorld {
+        let mut walls = WallMap::new(96, 64).expect("a small map");
+        walls.fill_rect(Rect::new(30, 20, 60, 44), true);
+        ParticleWorld::new(
+            MaterialTable::shipped().expect("the shipped table"),
+            walls,
+            SimConfig::serial(),
+            256,
+        )
+    }
+
+    #[test]
+    fn a_masked_melt_clears_only_the_accepted_pixels_and_keeps_the_field_exact() {
+        let mut w = world_with_block();
+        let checker = |x: u32, y: u32| (x + y) % 2 == 0 && x < 45;
+        let rock = w.table().id("rock");
+        let melted = w.melt_walls_where(Rect::new(0, 0, 96, 64), rock, checker);
+        assert_eq!(melted.pixels, 15 * 24 / 2, "half of the block's left half");
+        assert!(melted.spawned > 0 && melted.spawned <= melted.pixels);
+        for (x, y) in (20..44).flat_map(|y| (30..60).map(move |x| (x, y))) {
+            assert_eq!(w.walls().is_wall(x, y), !checker(x, y), "pixel ({x}, {y})");
+        }
+        assert!(*w.field() == SignedField::exact(w.walls()), "the windowed update matches a full recompute");
+    }
+
+    #[test]
+    fn a_melt_with_nothing_to_melt_changes_nothing() {
+        let mut w = world_with_block();
+        let before = w.state_hash();
+        let melted = w.melt_walls_where(Rect::new(0, 0, 96, 64), None, |x, _| x < 30);
+        assert_eq!(melted, Melted::default());
+        assert_eq!(w.state_hash(), before);
+    }
+}
