@@ -482,7 +482,7 @@ mod tests {
     #[test]
     fn a_masked_melt_clears_only_the_accepted_pixels_and_keeps_the_field_exact() {
         let mut w = world_with_block();
-        let checker = |x: u32, y: u32| (x + y) % 2 == 0 && x < 45;
+        let checker = |x: u32, y: u32| (x + y).is_multiple_of(2) && x < 45;
         let rock = w.table().id("rock");
         let melted = w.melt_walls_where(Rect::new(0, 0, 96, 64), rock, checker);
         assert_eq!(melted.pixels, 15 * 24 / 2, "half of the block's left half");
