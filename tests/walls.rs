@@ -241,3 +241,21 @@ fn the_laser_melts_the_ice_in_its_path_and_only_there() {
     let melt = count(&game, "water") + count(&game, "steam");
     assert!(melt > 0, "into water, which the beam goes on to boil");
 }
+
+#[test]
+fn a_mounted_laser_fires_on_its_own_and_melts_the_ice_in_its_beam() {
+    let ice = "(material: \"ice\", shape: Rect(min: (120, 140), max: (136, 190)), spacing: 4.0)";
+    let laser = format!("Laser(pos: (200, 160), aim: (-3, 0)), {EXIT}");
+    let mut game = common::box_game((40.0, 60.0), "", &laser, ice);
+    let ice_before = count(&game, "ice");
+    let mut log = Log::default();
+    run(&mut game, 1, |_| InputFrame::NEUTRAL, &mut log);
+    let beams = game.view().lasers;
+    assert_eq!(beams.len(), 1, "the mounted laser fires with no input");
+    assert!(beams[0].1.x < 12.0 && (beams[0].1.y - 160.0).abs() < 0.01, "to the far wall: {:?}", beams[0]);
+    run(&mut game, 240, |_| InputFrame::NEUTRAL, &mut log);
+    let left = count(&game, "ice");
+    assert!(left < ice_before, "the beam melted the ice: {left} of {ice_before} left");
+    assert!(count(&game, "water") + count(&game, "steam") > 0, "into water");
+    assert_eq!(game.ship_heat(), 0.0, "a mounted laser costs the ship nothing");
+}

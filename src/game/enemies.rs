@@ -180,7 +180,6 @@ fn contact_heat(
 
 /// Rules set: each live enemy's gauge takes the heat its interactors received; a full gauge
 /// or a missile's touch destroys it, and its interactors leave the world.
-#[allow(clippy::too_many_arguments)]
 fn damage(
     coolants: Res<Coolants>,
     mut particles: ResMut<Particles>,

@@ -1,19 +1,22 @@
-//! The laser: while held, a beam runs from the ship's nose along where it points until the
-//! distance field says rock (the talk's Shooter 2 lit its caves with rays marched on the field).
-//! It heats the particles along it, so ice in its path melts into water and rock into magma,
-//! and it slowly melts the soft rock where it ends into magma. It heats the ship as it fires.
+//! Lasers: the ship's, a beam from its nose along where it points while the button is held, and
+//! the level's mounted ones, always on along their aim. A beam runs until the distance field
+//! says rock (the talk's Shooter 2 lit its caves with rays marched on the field), heats the
+//! particles along it, so ice in its path melts into water and rock into magma, and slowly
+//! melts the soft rock where it ends into magma. The ship's heats the ship as it fires.
 
 use bevy_ecs::prelude::*;
 use glam::Vec2;
 
+use super::EntityKind;
 use super::particles::Particles;
-use super::resources::{StableId, TickCount, TickInput};
+use super::resources::{IdAllocator, StableId, TickCount, TickInput};
 use super::rules::ShipHeat;
 use super::schedule::TickSet;
 use super::ship::{Body, SHIP_RADIUS, Ship};
 use super::soft_rock::{SoftRock, break_around};
 use super::state::{StateComponent, StateRegistry};
 use crate::input::button;
+use crate::level::{EntitySpec, Level};
 
 /// How far the beam reaches, px.
 pub const LASER_RANGE: f32 = 320.0;
@@ -45,14 +48,38 @@ impl StateComponent for Beam {
     }
 }
 
-pub fn install(world: &mut World, schedule: &mut Schedule) {
-    world.resource_mut::<StateRegistry>().register::<Beam>();
+/// A laser the level mounts: it fires along `aim` (a unit vector) from where it stands.
+#[derive(Component, Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MountedLaser {
+    pub aim: Vec2,
+}
+
+impl StateComponent for MountedLaser {
+    const NAME: &'static str = "MountedLaser";
+    fn floats(&self) -> Vec<f32> {
+        vec![self.aim.x, self.aim.y]
+    }
+}
+
+pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
+    let mut registry = world.resource_mut::<StateRegistry>();
+    registry.register::<Beam>();
+    registry.register::<MountedLaser>();
     let ships: Vec<Entity> = world.query_filtered::<Entity, With<Ship>>().iter(world).collect();
     for ship in ships {
         world.entity_mut(ship).insert(Beam::default());
     }
+    for spec in &level.file.entities {
+        let EntitySpec::Laser { pos, aim } = spec else { continue };
+        let pos = Vec2::new(pos.0, pos.1);
+        let laser = MountedLaser { aim: Vec2::new(aim.0, aim.1).normalize_or(Vec2::X) };
+        let id = world.resource_mut::<IdAllocator>().allocate();
+        let body = Body { pos, prev_pos: pos, vel: Vec2::ZERO };
+        world.spawn((id, EntityKind::Laser, body, laser, Beam::default()));
+    }
     schedule.add_systems((
-        aim_and_heat
+        (aim_and_heat, fire_mounted)
+            .chain()
             .in_set(TickSet::Prepare)
             .after(super::shots::fly)
             .before(super::interactors::follow_entities),
@@ -73,7 +100,8 @@ fn aim_and_heat(
     let mut list: Vec<_> = ships.iter_mut().collect();
     list.sort_by_key(|(id, ..)| **id);
     for (_, ship, body, mut beam, mut heat) in list {
-        *beam = if on { cast(&particles.0, ship, body) } else { Beam::default() };
+        let dir = Vec2::new(libm::cosf(ship.angle), libm::sinf(ship.angle));
+        *beam = if on { cast(&particles.0, body.pos + dir * SHIP_RADIUS, dir) } else { Beam::default() };
         if on {
             heat.gauge += LASER_SHIP_HEAT;
             heat_along(&mut particles.0, &beam);
@@ -81,22 +109,29 @@ fn aim_and_heat(
     }
 }
 
-/// The beam from the nose along the ship's heading, stopped by rock.
-fn cast(sim: &crate::sim::ParticleWorld, ship: &Ship, body: &Body) -> Beam {
-    let dir = Vec2::new(libm::cosf(ship.angle), libm::sinf(ship.angle));
-    let from = body.pos + dir * SHIP_RADIUS;
+/// Prepare set: each mounted laser casts its beam and heats what lies on it, in id order.
+fn fire_mounted(
+    mut particles: ResMut<Particles>,
+    mut lasers: Query<(&StableId, &MountedLaser, &Body, &mut Beam)>,
+) {
+    let mut list: Vec<_> = lasers.iter_mut().collect();
+    list.sort_by_key(|(id, ..)| **id);
+    for (_, laser, body, mut beam) in list {
+        *beam = cast(&particles.0, body.pos, laser.aim);
+        heat_along(&mut particles.0, &beam);
+    }
+}
+
+/// The beam from `from` along the unit `dir`, stopped by rock.
+fn cast(sim: &crate::sim::ParticleWorld, from: Vec2, dir: Vec2) -> Beam {
     let reach = sim.field().march(from, from + dir * LASER_RANGE);
     Beam { on: true, from, to: from + dir * reach, blocked: reach < LASER_RANGE }
 }
 
-/// Heats spots `SPOT_STEP` apart from the nose to the end, nearest the ship first.
+/// Heats spots `SPOT_STEP` apart from the beam's start to its end, nearest the start first.
 fn heat_along(sim: &mut crate::sim::ParticleWorld, beam: &Beam) {
-    let length = beam.from.distance(beam.to);
-    let spots = (length / SPOT_STEP).ceil().max(1.0) as u32;
-    for i in 0..=spots {
-        let at = beam.from.lerp(beam.to, i as f32 / spots as f32);
-        sim.heat_disc(at, SPOT_RADIUS, LASER_POWER * SPOT_STEP);
-    }
+    let spots = (beam.from.distance(beam.to) / SPOT_STEP).ceil().max(1.0) as u32;
+    sim.heat_spots(beam.from, beam.to, spots, SPOT_RADIUS, LASER_POWER * SPOT_STEP);
 }
 
 /// Field set: every `MELT_EVERY` ticks, the soft rock where a beam ends melts into magma.

@@ -32,7 +32,7 @@ pub use goal::{Exit, Finished, Goal, LevelResult, MAX_LOST, Outcome};
 pub use hash::{StateHasher, canonical_bits};
 pub use interactors::{EntityHit, Heated, Interactors, Touched};
 pub use items::{Checkpoint, CheckpointReached, Gem, GemCollected};
-pub use laser::{Beam, LASER_RANGE};
+pub use laser::{Beam, LASER_RANGE, MountedLaser};
 pub use missiles::{Exploded, Launched, Launcher, MISSILE_SPEED, Missile};
 pub use particles::{Emitter, Particles};
 pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInput};
@@ -77,6 +77,8 @@ pub enum EntityKind {
     /// A shot an enemy fired.
     EnemyShot,
     Switch,
+    /// A laser the level mounts.
+    Laser,
 }
 
 impl StateComponent for EntityKind {
@@ -111,7 +113,7 @@ impl Game {
         interactors::install(&mut world, &mut schedule);
         rules::install(&mut world, &mut schedule);
         missiles::install(&mut world, &mut schedule);
-        laser::install(&mut world, &mut schedule);
+        laser::install(&mut world, &mut schedule, level);
         enemies::install(&mut world, &mut schedule, level);
         shots::install(&mut world, &mut schedule);
         survivors::install(&mut world, &mut schedule, level);

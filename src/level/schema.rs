@@ -20,6 +20,7 @@
 //!     entities: [Survivor(pos: (900, 480)), Gem(pos: (640, 300)), Checkpoint(pos: (700, 200)),
 //!                Turret(pos: (600, 200)), Crawler(pos: (400, 660)),
 //!                Switch(pos: (300, 200), gates: ["east"], vents: ["spring"]),
+//!                Laser(pos: (500, 100), aim: (0, 1)),
 //!                Exit(pos: (100, 120))],                             // format 2
 //! )
 //! ```
@@ -74,6 +75,9 @@ pub enum EntitySpec {
     Turret { pos: (f32, f32) },
     /// An enemy that walks along the walls; it hurts the ship it touches.
     Crawler { pos: (f32, f32) },
+    /// A laser mounted in the cave, always firing along `aim` (a direction; it need not be of
+    /// unit length) until rock stops the beam.
+    Laser { pos: (f32, f32), aim: (f32, f32) },
     /// Thrown once by the ship or a missile touching it: opens the gates it names and turns
     /// the vents it names on (or off, if they were running).
     Switch {
@@ -94,7 +98,8 @@ impl EntitySpec {
             | EntitySpec::Checkpoint { pos }
             | EntitySpec::Turret { pos }
             | EntitySpec::Crawler { pos }
-            | EntitySpec::Switch { pos, .. } => *pos,
+            | EntitySpec::Switch { pos, .. }
+            | EntitySpec::Laser { pos, .. } => *pos,
         }
     }
 }

@@ -83,6 +83,13 @@ fn check_entities(level: &LevelFile, map: (f32, f32), problems: &mut Problems) {
     }
     for (i, e) in level.entities.iter().enumerate() {
         check_point(&format!("entities[{i}].pos"), e.pos(), map, problems);
+        if let EntitySpec::Laser { aim, .. } = e
+            && check_finite(&format!("entities[{i}].aim"), *aim, problems)
+            && aim.0 == 0.0
+            && aim.1 == 0.0
+        {
+            problems.push(&format!("entities[{i}].aim"), "a laser needs a direction, not (0, 0)".to_string());
+        }
     }
     if !level.entities.iter().any(|e| matches!(e, EntitySpec::Exit { .. })) {
         problems.push("entities", "a format-2 level needs an Exit, or it cannot be finished".to_string());

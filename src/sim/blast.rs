@@ -74,15 +74,48 @@ pub fn heat_disc(p: &mut Particles, table: &MaterialTable, centre: Vec2, radius:
         .pos
         .iter()
         .enumerate()
-        .filter(|&(i, x)| {
-            let m = table.get(p.material[i]);
-            x.distance(centre) <= radius && p.flags[i] & flag::DEAD == 0 && m.phase != Phase::Interactor
-        })
+        .filter(|&(i, x)| x.distance(centre) <= radius && heatable(p, table, i))
         .map(|(i, x)| (x.distance_squared(centre).to_bits(), p.handle[i], i))
         .collect();
+    deposit(p, table, &mut near, joules)
+}
+
+/// [`heat_disc`] at `spots + 1` centres evenly spaced from `from` to `to` (`joules` each, in
+/// order from `from`), the particles found in one pass: each joins the spot nearest it.
+pub fn heat_spots(
+    p: &mut Particles,
+    table: &MaterialTable,
+    (from, to): (Vec2, Vec2),
+    spots: u32,
+    radius: f32,
+    joules: f32,
+) -> f32 {
+    if !(joules > 0.0 && radius > 0.0 && from.is_finite() && to.is_finite() && spots > 0) {
+        return 0.0;
+    }
+    let gap = (to - from) / spots as f32;
+    let along = gap.length_squared().max(f32::MIN_POSITIVE);
+    let mut near: Vec<Vec<(u32, u32, usize)>> = vec![Vec::new(); spots as usize + 1];
+    for (i, x) in p.pos.iter().enumerate() {
+        let k = ((*x - from).dot(gap) / along).round().clamp(0.0, spots as f32);
+        let centre = from + gap * k;
+        if x.distance(centre) <= radius && heatable(p, table, i) {
+            near[k as usize].push((x.distance_squared(centre).to_bits(), p.handle[i], i));
+        }
+    }
+    near.iter_mut().map(|spot| deposit(p, table, spot, joules)).sum()
+}
+
+fn heatable(p: &Particles, table: &MaterialTable, i: usize) -> bool {
+    p.flags[i] & flag::DEAD == 0 && table.get(p.material[i]).phase != Phase::Interactor
+}
+
+/// Deposits up to `joules` into `near` (squared distance bits, handle, slot), nearest first
+/// (ties by handle), each up to its next event; returns the energy absorbed.
+fn deposit(p: &mut Particles, table: &MaterialTable, near: &mut [(u32, u32, usize)], joules: f32) -> f32 {
     near.sort_unstable();
     let mut left = joules;
-    for &(_, _, i) in &near {
+    for &(_, _, i) in near.iter() {
         if left <= 0.0 {
             break;
         }

@@ -261,6 +261,13 @@ impl ParticleWorld {
         blast::heat_disc(&mut self.state.particles, &self.table, centre, radius, joules)
     }
 
+    /// A beam's spots: `heat_disc` at `spots + 1` centres evenly spaced from `from` to `to`, in
+    /// one pass over the particles; returns what was absorbed.
+    pub fn heat_spots(&mut self, from: Vec2, to: Vec2, spots: u32, radius: f32, joules: f32) -> f32 {
+        self.state.thermal_dirty = true;
+        blast::heat_spots(&mut self.state.particles, &self.table, (from, to), spots, radius, joules)
+    }
+
     /// Pushes free particles within `radius` away from `centre` (velocity change `impulse` px/s
     /// at the centre, falling linearly).
     pub fn blast(&mut self, centre: Vec2, radius: f32, impulse: f32) {
