@@ -78,7 +78,7 @@ fn the_game_hash_is_the_same_on_1_and_3_threads() {
 }
 
 #[test]
-fn the_hash_is_the_same_on_1_2_and_3_threads_with_enemies_missiles_lasers_and_explosions() {
+fn the_hash_is_the_same_on_1_2_and_3_threads_with_enemies_missiles_lasers_spins_and_explosions() {
     let level = common::corpus_level("turret_cave.ron");
     let on = |threads: usize| {
         common::on_threads(threads, || {
@@ -129,7 +129,8 @@ fn the_hash_is_the_same_on_1_2_and_3_threads_as_soft_rock_breaks_and_a_gate_open
 }
 
 /// The corpus case's approach (drift into the turret's range, hover while it shoots), then
-/// circling with the laser on for three seconds, then circling and firing.
+/// circling with the laser on for three seconds, then spinning for three, then circling and
+/// firing.
 fn into_range_then_circle(tick: u64) -> magmaflow::input::InputFrame {
     let hover = |move_x| magmaflow::input::InputFrame { move_x, move_y: -17, ..Default::default() };
     match tick {
@@ -139,6 +140,11 @@ fn into_range_then_circle(tick: u64) -> magmaflow::input::InputFrame {
             buttons: magmaflow::input::button::LASER,
             ..common::scripted_input(tick, 0)
         },
+        420..600 => {
+            let a = tick as f32 * std::f32::consts::TAU / 20.0;
+            let (aim_x, aim_y) = ((libm::cosf(a) * 127.0) as i8, (libm::sinf(a) * 127.0) as i8);
+            magmaflow::input::InputFrame { aim_x, aim_y, ..common::scripted_input(tick, 0) }
+        }
         _ => common::scripted_input(tick, 0),
     }
 }

@@ -187,3 +187,31 @@ fn water_drains_the_heat_a_shot_left_much_faster_than_air() {
     let (air, water) = (drop_after_hit(""), drop_after_hit(water));
     assert!(water > 3.0 * air, "a third of a second: water drained {water}, air {air}");
 }
+
+/// The aim stick turned round and round, a full circle every 20 ticks.
+fn spinning(t: u32) -> InputFrame {
+    let a = t as f32 * std::f32::consts::TAU / 20.0;
+    InputFrame {
+        aim_x: (libm::cosf(a) * 127.0) as i8,
+        aim_y: (libm::sinf(a) * 127.0) as i8,
+        ..InputFrame::NEUTRAL
+    }
+}
+
+#[test]
+fn a_spinning_ship_turns_shots_back_and_takes_no_heat() {
+    let mut game = common::box_game((40.0, 150.0), "", TURRET_ON_FLOOR, "");
+    let mut log = Log::default();
+    let mut deflected = Vec::new();
+    for t in 0..240 {
+        game.step(spinning(t));
+        log.fired.extend(game.messages::<ShotFired>());
+        log.popped.extend(game.messages::<ShotPopped>());
+        deflected.extend(game.messages::<magmaflow::game::ShotDeflected>());
+        log.max_heat = log.max_heat.max(game.ship_heat());
+    }
+    assert!(!log.fired.is_empty(), "the turret fired");
+    assert!(!deflected.is_empty(), "the spin turned a shot back");
+    assert!(log.popped.iter().all(|p| p.hit.is_none()), "no shot hit the ship: {:?}", log.popped);
+    assert_eq!(log.max_heat, 0.0);
+}

@@ -259,3 +259,23 @@ fn a_mounted_laser_fires_on_its_own_and_melts_the_ice_in_its_beam() {
     assert!(count(&game, "water") + count(&game, "steam") > 0, "into water");
     assert_eq!(game.ship_heat(), 0.0, "a mounted laser costs the ship nothing");
 }
+
+#[test]
+fn a_spinning_ship_bores_through_soft_rock_it_presses_against() {
+    let press = |t: u32, spin: bool| {
+        let a = t as f32 * std::f32::consts::TAU / 20.0;
+        let (aim_x, aim_y) =
+            if spin { ((libm::cosf(a) * 127.0) as i8, (libm::sinf(a) * 127.0) as i8) } else { (0, 0) };
+        InputFrame { move_x: 100, aim_x, aim_y, ..InputFrame::NEUTRAL }
+    };
+    let mut pressed = common::box_game((80.0, 100.0), &dividing_wall("Soft"), EXIT, "");
+    let before = walls_split(&pressed, DIVIDER).0;
+    let mut log = Log::default();
+    run(&mut pressed, 120, |t| press(t, false), &mut log);
+    assert_eq!(walls_split(&pressed, DIVIDER).0, before, "pressing alone breaks nothing");
+    let mut spun = common::box_game((80.0, 100.0), &dividing_wall("Soft"), EXIT, "");
+    run(&mut spun, 240, |t| press(t, true), &mut log);
+    let ship = spun.ship().expect("a ship").pos;
+    assert!(walls_split(&spun, DIVIDER).0 < before, "the spin bored into the rock");
+    assert!(ship.x > 130.0, "and the ship came out the far side at {ship}");
+}

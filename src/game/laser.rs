@@ -135,7 +135,7 @@ fn heat_along(sim: &mut crate::sim::ParticleWorld, beam: &Beam) {
 }
 
 /// Field set: every `MELT_EVERY` ticks, the soft rock where a beam ends melts into magma.
-fn melt_soft_rock(
+pub(super) fn melt_soft_rock(
     tick: Res<TickCount>,
     mut particles: ResMut<Particles>,
     soft: Res<SoftRock>,

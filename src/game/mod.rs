@@ -18,6 +18,7 @@ mod schedule;
 mod ship;
 mod shots;
 mod soft_rock;
+mod spin;
 mod state;
 mod stats;
 mod survivors;
@@ -39,8 +40,9 @@ pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInpu
 pub use rules::ShipHeat;
 pub use schedule::{Tick, TickSet, new_tick_schedule};
 pub use ship::{Body, SHIP_RADIUS, Ship, ShipDestroyed, SpawnPoint};
-pub use shots::{SHOT_HEAT, Shot, ShotFired, ShotPopped};
+pub use shots::{SHOT_HEAT, Shot, ShotDeflected, ShotFired, ShotPopped};
 pub use soft_rock::{BREAK_RADIUS, RockBroken};
+pub use spin::{SPIN_TICKS, Spin};
 pub use state::{ColumnSnapshot, GameState, StateComponent, StateDiff, StateRegistry};
 pub use stats::{EntityStats, MaterialStats, ParticleStats, Stats};
 pub use survivors::{Cause, Lost, Rescued, SURVIVOR_RADIUS, Survivor, SurvivorState};
@@ -114,6 +116,7 @@ impl Game {
         rules::install(&mut world, &mut schedule);
         missiles::install(&mut world, &mut schedule);
         laser::install(&mut world, &mut schedule, level);
+        spin::install(&mut world, &mut schedule);
         enemies::install(&mut world, &mut schedule, level);
         shots::install(&mut world, &mut schedule);
         survivors::install(&mut world, &mut schedule, level);

@@ -1,6 +1,7 @@
 //! Enemy shots: a turret (`enemies.rs`) fires one at the ship every `SHOT_INTERVAL` ticks while
 //! it sees it. A shot is a slow entity with one interactor: it pops on a wall (the distance
-//! field), a solid particle, the ship (heating it) or a survivor (killing them, in
+//! field), a solid particle, the ship (heating it; a spinning ship turns it back instead) or a
+//! survivor (killing them, in
 //! `survivors.rs`), or at the end of its life. It flies through water and barely through magma,
 //! and through other enemies and items.
 
@@ -17,6 +18,7 @@ use super::resources::{IdAllocator, StableId};
 use super::rules::{GAUGE_MAX, ShipHeat};
 use super::schedule::TickSet;
 use super::ship::{Body, Ship};
+use super::spin::Spin;
 use super::state::{StateComponent, StateRegistry};
 
 pub const SHOT_SPEED: f32 = 150.0;
@@ -52,10 +54,21 @@ pub struct ShotPopped {
     pub at: Vec2,
 }
 
+/// What a shot needs of the ships it may hit.
+type ShotTargets = (&'static StableId, &'static mut ShipHeat, &'static Body, &'static Spin);
+
+/// A spinning ship turned a shot back.
+#[derive(Message, Clone, Copy, Debug, PartialEq)]
+pub struct ShotDeflected {
+    pub shot: StableId,
+    pub by: StableId,
+}
+
 pub fn install(world: &mut World, schedule: &mut Schedule) {
     world.resource_mut::<StateRegistry>().register::<Shot>();
     MessageRegistry::register_message::<ShotFired>(world);
     MessageRegistry::register_message::<ShotPopped>(world);
+    MessageRegistry::register_message::<ShotDeflected>(world);
     schedule.add_systems((
         fire.in_set(TickSet::Prepare).after(super::enemies::crawl).before(super::missiles::fly),
         fly.in_set(TickSet::Prepare).after(super::missiles::fly).before(super::interactors::follow_entities),
@@ -126,8 +139,8 @@ pub(super) fn shot_hits(
     mut touched: MessageReader<Touched>,
     mut hits: MessageReader<EntityHit>,
     mut shots: Query<(Entity, &StableId, &Shot, &mut Body, &mut Interactors)>,
-    mut ships: Query<(&StableId, &mut ShipHeat), With<Ship>>,
-    mut popped: MessageWriter<ShotPopped>,
+    mut ships: Query<ShotTargets, (With<Ship>, Without<Shot>)>,
+    (mut popped, mut deflected): (MessageWriter<ShotPopped>, MessageWriter<ShotDeflected>),
 ) {
     let touched: Vec<Touched> = touched.read().copied().collect();
     let met: Vec<(StableId, StableId, EntityKind)> =
@@ -140,6 +153,15 @@ pub(super) fn shot_hits(
         }
         let on = |kind: EntityKind| met.iter().find(|(s, _, k)| s == id && *k == kind).map(|(_, o, _)| *o);
         let ship = on(EntityKind::Ship);
+        if let Some((ship_id, _, ship_body, _)) =
+            ships.iter().find(|(s, _, _, spin)| Some(**s) == ship && spin.spinning())
+        {
+            // A spinning ship turns the shot straight back out.
+            let out = (body.pos - ship_body.pos).normalize_or(-body.vel.normalize_or(Vec2::X));
+            body.vel = out * body.vel.length();
+            deflected.write(ShotDeflected { shot: *id, by: *ship_id });
+            continue;
+        }
         let field = particles.0.field();
         let wall = field.push_out(body.pos, SHOT_RADIUS).is_some();
         let ends = wall
@@ -150,7 +172,7 @@ pub(super) fn shot_hits(
         if !ends {
             continue;
         }
-        if let Some((_, mut heat)) = ships.iter_mut().find(|(s, _)| Some(**s) == ship) {
+        if let Some((_, mut heat, ..)) = ships.iter_mut().find(|(s, ..)| Some(**s) == ship) {
             heat.gauge = (heat.gauge + SHOT_HEAT).min(GAUGE_MAX);
         }
         popped.write(ShotPopped { shot: *id, hit: ship, at: body.pos });
