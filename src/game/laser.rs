@@ -31,7 +31,8 @@ pub const SPOT_RADIUS: f32 = 4.0;
 pub const MELT_EVERY: u64 = 10;
 const SPOT_STEP: f32 = 6.0;
 
-/// A ship's laser this tick: on or off, and the beam from the nose to where it ends.
+/// A laser this tick (a ship's or a mounted one): on or off, and its beam from where it starts
+/// to where it ends.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Beam {
     pub on: bool,
