@@ -86,9 +86,8 @@ fn the_hash_is_the_same_on_1_2_and_3_threads_with_enemies_missiles_lasers_spins_
             let (mut shots, mut blasts, mut hashes) = (0, 0, Vec::new());
             for tick in 0..3_000 {
                 game.step(into_range_then_circle(tick));
-                let report = game.view().report;
-                shots += report.shots_fired;
-                blasts += report.missiles_exploded;
+                shots += game.messages::<magmaflow::game::ShotFired>().len() as u32;
+                blasts += game.view().report.missiles_exploded;
                 if tick % 500 == 499 {
                     hashes.push(game.state_hash());
                 }

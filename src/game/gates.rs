@@ -26,20 +26,16 @@ impl StateComponent for Switch {
     const NAME: &'static str = "Switch";
 }
 
-/// What a switch is wired to, from the level: gates by their index in [`Gates`], vents by id;
-/// and where it stands. State, so a snapshot restores it with the switch.
+/// What a switch is wired to, from the level: gates by their index in [`Gates`], vents by id.
+/// State, so a snapshot restores it with the switch.
 #[derive(Component, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(super) struct Wiring {
-    at: Vec2,
     gates: Vec<usize>,
     vents: Vec<StableId>,
 }
 
 impl StateComponent for Wiring {
     const NAME: &'static str = "Wiring";
-    fn floats(&self) -> Vec<f32> {
-        vec![self.at.x, self.at.y]
-    }
 }
 
 /// The level's gates, in the order of its wall list.
@@ -81,7 +77,6 @@ impl GateShape {
 pub struct SwitchThrown {
     pub switch: StableId,
     pub by: StableId,
-    pub at: Vec2,
 }
 
 pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
@@ -103,7 +98,6 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
     for spec in &level.file.entities {
         let EntitySpec::Switch { pos, gates: to_open, vents: to_turn } = spec else { continue };
         let wiring = Wiring {
-            at: Vec2::new(pos.0, pos.1),
             gates: to_open.iter().filter_map(|n| gates.iter().position(|(g, _)| g == n)).collect(),
             vents: to_turn
                 .iter()
@@ -162,7 +156,7 @@ fn throw_switches(
     for (id, mut switch, wiring) in list {
         let Some(&(_, by)) = touches.iter().find(|(s, _)| s == id) else { continue };
         switch.thrown = true;
-        thrown.write(SwitchThrown { switch: *id, by, at: wiring.at });
+        thrown.write(SwitchThrown { switch: *id, by });
         for (_, mut vent) in vents.iter_mut().filter(|(v, _)| wiring.vents.contains(v)) {
             turn_over(&mut vent.0, tick.0 + 1);
         }

@@ -1,9 +1,8 @@
 //! Enemy shots: a turret (`enemies.rs`) fires one at the ship every `SHOT_INTERVAL` ticks while
 //! it sees it. A shot is a slow entity with one interactor: it pops on a wall (the distance
 //! field), a solid particle, the ship (heating it; a spinning ship turns it back instead) or a
-//! survivor (killing them, in
-//! `survivors.rs`), or at the end of its life. It flies through water and barely through magma,
-//! and through other enemies and items.
+//! survivor (killing them, in `survivors.rs`), or at the end of its life. It flies through water
+//! and barely through magma, and through other enemies and items.
 
 use bevy_ecs::message::MessageRegistry;
 use bevy_ecs::prelude::*;

@@ -8,7 +8,7 @@ use glam::Vec2;
 
 use super::Game;
 use super::enemies::{Enemy, EnemyKind};
-use super::gates::{Switch, SwitchThrown};
+use super::gates::Switch;
 use super::goal::{Exit, Finished, Goal, LevelResult, Outcome, TickEvents};
 use super::items::{Checkpoint, Gem};
 use super::laser::Beam;
@@ -16,8 +16,7 @@ use super::missiles::{Exploded, Launched, Missile};
 use super::resources::StableId;
 use super::schedule::TickSet;
 use super::ship::Body;
-use super::shots::{Shot, ShotFired, ShotPopped};
-use super::soft_rock::RockBroken;
+use super::shots::Shot;
 use super::survivors::{Survivor, SurvivorState};
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -56,12 +55,6 @@ pub struct TickReport {
     pub missiles_launched: u32,
     pub missiles_exploded: u32,
     pub enemies_destroyed: u32,
-    pub shots_fired: u32,
-    /// Shots that hit the ship.
-    pub shots_hit: u32,
-    pub switches_thrown: u32,
-    /// Soft-rock pixels blasts broke.
-    pub rock_broken: u32,
     pub finished: Option<Outcome>,
 }
 
@@ -76,8 +69,6 @@ pub(super) fn report(
     mut events: TickEvents,
     mut finished: MessageReader<Finished>,
     (mut launched, mut exploded): (MessageReader<Launched>, MessageReader<Exploded>),
-    (mut fired, mut popped): (MessageReader<ShotFired>, MessageReader<ShotPopped>),
-    (mut switches, mut rock): (MessageReader<SwitchThrown>, MessageReader<RockBroken>),
 ) {
     let n = events.count();
     *out = TickReport {
@@ -87,10 +78,6 @@ pub(super) fn report(
         missiles_launched: launched.read().count() as u32,
         missiles_exploded: exploded.read().count() as u32,
         enemies_destroyed: n.enemies_destroyed,
-        shots_fired: fired.read().count() as u32,
-        shots_hit: popped.read().filter(|p| p.hit.is_some()).count() as u32,
-        switches_thrown: switches.read().count() as u32,
-        rock_broken: rock.read().map(|r| r.pixels as u32).sum(),
         finished: finished.read().last().map(|f| f.outcome),
     };
 }
@@ -101,63 +88,56 @@ impl Game {
         let tick = self.tick();
         let world = self.world_mut();
         let mut q = world.query::<(&StableId, &Survivor, &Body)>();
-        let mut survivors: Vec<_> = q
-            .iter(world)
-            .filter(|(_, s, _)| s.state == SurvivorState::Waiting)
-            .map(|(id, _, b)| (*id, b.pos))
-            .collect();
-        survivors.sort_by_key(|(id, _)| *id);
+        let survivors = by_id(
+            q.iter(world).filter(|(_, s, _)| s.state == SurvivorState::Waiting).map(|(id, _, b)| (id, b.pos)),
+        );
         let mut q = world.query::<(&StableId, &Exit, &Body)>();
-        let mut exits: Vec<_> = q.iter(world).map(|(id, e, b)| (*id, (b.pos, e.open))).collect();
-        exits.sort_by_key(|(id, _)| *id);
+        let exits = by_id(q.iter(world).map(|(id, e, b)| (id, (b.pos, e.open))));
         let mut q = world.query::<(&StableId, &Missile, &Body)>();
-        let mut missiles: Vec<_> =
-            q.iter(world).map(|(id, _, b)| (*id, (b.pos, libm::atan2f(b.vel.y, b.vel.x)))).collect();
-        missiles.sort_by_key(|(id, _)| *id);
+        let missiles = by_id(q.iter(world).map(|(id, _, b)| (id, (b.pos, libm::atan2f(b.vel.y, b.vel.x)))));
         let mut q = world.query::<(&StableId, &Gem, &Body)>();
-        let mut gems: Vec<_> =
-            q.iter(world).filter(|(_, g, _)| !g.collected).map(|(id, _, b)| (*id, b.pos)).collect();
-        gems.sort_by_key(|(id, _)| *id);
+        let gems = by_id(q.iter(world).filter(|(_, g, _)| !g.collected).map(|(id, _, b)| (id, b.pos)));
         let mut q = world.query::<(&StableId, &Checkpoint, &Body)>();
-        let mut checkpoints: Vec<_> = q.iter(world).map(|(id, c, b)| (*id, (b.pos, c.reached))).collect();
-        checkpoints.sort_by_key(|(id, _)| *id);
+        let checkpoints = by_id(q.iter(world).map(|(id, c, b)| (id, (b.pos, c.reached))));
         let mut q = world.query::<(&StableId, &Switch, &Body)>();
-        let mut switches: Vec<_> = q.iter(world).map(|(id, s, b)| (*id, (b.pos, s.thrown))).collect();
-        switches.sort_by_key(|(id, _)| *id);
+        let switches = by_id(q.iter(world).map(|(id, s, b)| (id, (b.pos, s.thrown))));
         let ship = {
             let mut q = world.query::<(&StableId, &Body, &super::Ship)>();
             q.iter(world).min_by_key(|(id, ..)| **id).map(|(_, b, _)| b.pos)
         };
         let mut q = world.query::<(&StableId, &Enemy, &Body)>();
-        let mut enemies: Vec<_> = q
-            .iter(world)
-            .filter(|(_, e, _)| e.alive)
-            .map(|(id, e, b)| (*id, (e.kind, b.pos, facing(e, b, ship))))
-            .collect();
-        enemies.sort_by_key(|(id, _)| *id);
+        let enemies = by_id(
+            q.iter(world)
+                .filter(|(_, e, _)| e.alive)
+                .map(|(id, e, b)| (id, (e.kind, b.pos, facing(e, b, ship)))),
+        );
         let mut q = world.query::<(&StableId, &Shot, &Body)>();
-        let mut shots: Vec<_> = q.iter(world).map(|(id, _, b)| (*id, b.pos)).collect();
-        shots.sort_by_key(|(id, _)| *id);
+        let shots = by_id(q.iter(world).map(|(id, _, b)| (id, b.pos)));
         let mut q = world.query::<(&StableId, &Beam)>();
-        let mut lasers: Vec<_> =
-            q.iter(world).filter(|(_, b)| b.on).map(|(id, b)| (*id, (b.from, b.to))).collect();
-        lasers.sort_by_key(|(id, _)| *id);
+        let lasers = by_id(q.iter(world).filter(|(_, b)| b.on).map(|(id, b)| (id, (b.from, b.to))));
         let mut q = world.query::<&Goal>();
         let result = q.iter(world).next().map(|g| LevelResult::of(g, tick));
         GameView {
-            survivors: survivors.into_iter().map(|(_, p)| p).collect(),
-            exits: exits.into_iter().map(|(_, e)| e).collect(),
-            missiles: missiles.into_iter().map(|(_, m)| m).collect(),
-            gems: gems.into_iter().map(|(_, g)| g).collect(),
-            checkpoints: checkpoints.into_iter().map(|(_, c)| c).collect(),
-            switches: switches.into_iter().map(|(_, s)| s).collect(),
-            enemies: enemies.into_iter().map(|(_, e)| e).collect(),
-            shots: shots.into_iter().map(|(_, s)| s).collect(),
-            lasers: lasers.into_iter().map(|(_, l)| l).collect(),
+            survivors,
+            exits,
+            missiles,
+            gems,
+            checkpoints,
+            switches,
+            enemies,
+            shots,
+            lasers,
             result,
             report: *world.resource::<TickReport>(),
         }
     }
+}
+
+/// The items in stable-id order (queries iterate in archetype order).
+fn by_id<'a, T>(items: impl Iterator<Item = (&'a StableId, T)>) -> Vec<T> {
+    let mut list: Vec<(StableId, T)> = items.map(|(id, t)| (*id, t)).collect();
+    list.sort_by_key(|(id, _)| *id);
+    list.into_iter().map(|(_, t)| t).collect()
 }
 
 /// Which way an enemy is drawn facing: a turret toward the ship, a crawler along its walk.

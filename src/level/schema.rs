@@ -120,8 +120,8 @@ pub enum WallShape {
     Solid { points: Vec<(f32, f32)> },
     /// A polygon cleared to open space.
     Carve { points: Vec<(f32, f32)> },
-    /// A polygon of soft rock: wall until a blast (a missile, an explosive) breaks it into rock
-    /// particles.
+    /// A polygon of soft rock: wall until a blast (a missile, an explosive) or a spin breaks it
+    /// away, or a laser melts it into magma.
     Soft { points: Vec<(f32, f32)> },
     /// A polygon of wall that vanishes when a switch naming it is thrown.
     Gate { name: String, points: Vec<(f32, f32)> },
