@@ -2,13 +2,15 @@
 # script (RON) that does it, by re-running the headless game after each 12-frame segment and
 # steering from the ship's final position and velocity (a proportional controller on velocity).
 #
-#   python3 scripts/autopilot.py LEVEL OUT.inputs.ron 'ROUTE'
+#   python3 scripts/autopilot.py LEVEL OUT.inputs.ron ROUTE
 #
-# ROUTE is a JSON list of waypoints {"x", "y"} with optional "r" (how close counts, px),
+# ROUTE is a JSON file (the corpus keeps each case's as NAME.route.json, to fly it again when
+# the physics changes) or the JSON text itself: a list of waypoints {"x", "y"} with optional "r" (how close counts, px),
 # "grab": true (hold the claw), and "until": "rescued" with "count" (stay until that many are
 # rescued) or "completed" (until the level is complete). Needs the release build.
-import json, subprocess, sys, math
-level, out, route = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
+import json, os, subprocess, sys, math
+level, out, route = sys.argv[1], sys.argv[2], sys.argv[3]
+route = json.load(open(route)) if os.path.isfile(route) else json.loads(route)
 SEG = 12
 BIN = "target/release/magmaflow"
 steps = []  # (frames, mx, my, grab)
@@ -30,6 +32,9 @@ def state():
     return d, ship["pos"], ship["vel"]
 for wp in route:
     tx, ty, grab, until = wp["x"], wp["y"], wp.get("grab", False), wp.get("until")
+    # The model is flight in air; where water holds the ship back, a segment that gets no
+    # closer pushes harder next time.
+    boost, last = 1.0, None
     for it in range(200):
         d, (x, y), (vx, vy) = state()
         res = d.get("result") or {}
@@ -41,7 +46,9 @@ for wp in route:
             break
         if until is None and dist < wp.get("r", 25):
             break
-        speed = min(380.0, 2.5 * dist)
+        boost = min(boost * 1.5, 8.0) if last is not None and dist > last - 2 else 1.0
+        last = dist
+        speed = min(380.0, 2.5 * dist * boost)
         ux, uy = (dx / dist, dy / dist) if dist > 1e-3 else (0, 0)
         dvx, dvy = ux * speed, uy * speed
         ax, ay = (dvx - vx) / 0.25, (dvy - vy) / 0.25

@@ -51,7 +51,15 @@ pub(super) struct Media {
 }
 
 impl Media {
-    pub(super) fn of(table: &MaterialTable) -> Media {
+    /// Inserts the level's media, once, for every feature that reads them.
+    pub(super) fn install(world: &mut World) {
+        if !world.contains_resource::<Media>() {
+            let media = Media::of(world.resource::<super::particles::Particles>().0.table());
+            world.insert_resource(media);
+        }
+    }
+
+    fn of(table: &MaterialTable) -> Media {
         let solid = table.iter().filter(|(_, m)| m.phase == Phase::Solid).map(|(id, _)| id).collect();
         Media { slow: table.id("magma").into_iter().collect(), solid }
     }

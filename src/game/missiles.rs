@@ -82,8 +82,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule) {
     registry.register::<Launcher>();
     MessageRegistry::register_message::<Exploded>(world);
     MessageRegistry::register_message::<Launched>(world);
-    let media = Media::of(world.resource::<Particles>().0.table());
-    world.insert_resource(media);
+    Media::install(world);
     let ships: Vec<Entity> = world.query_filtered::<Entity, With<Ship>>().iter(world).collect();
     for ship in ships {
         world.entity_mut(ship).insert(Launcher::default());

@@ -2,6 +2,7 @@
 //! `Game` owns the `World`; the window loop, headless runs, replays and tests all drive it
 //! through `step(InputFrame)`. It never imports rendering, audio or the app.
 
+mod coupling;
 mod enemies;
 mod flight;
 mod gates;
@@ -27,6 +28,7 @@ mod view;
 use bevy_ecs::prelude::*;
 use glam::Vec2;
 
+pub use coupling::{Coupled, MAX_PUSH_SPEED};
 pub use enemies::{CRAWLER_RADIUS, Destroyer, Enemy, EnemyDestroyed, EnemyKind, TURRET_RADIUS};
 pub use gates::{Switch, SwitchThrown};
 pub use goal::{Exit, Finished, Goal, LevelResult, MAX_LOST, Outcome};
@@ -113,6 +115,7 @@ impl Game {
         particles::install(&mut world, &mut schedule, level);
         ship::install(&mut world, &mut schedule, level);
         interactors::install(&mut world, &mut schedule);
+        coupling::install(&mut world, &mut schedule);
         rules::install(&mut world, &mut schedule);
         missiles::install(&mut world, &mut schedule);
         laser::install(&mut world, &mut schedule, level);

@@ -5,6 +5,7 @@ use bevy_ecs::prelude::*;
 use glam::Vec2;
 
 use super::EntityKind;
+use super::coupling::Coupled;
 use super::interactors::Interactors;
 use super::particles::Particles;
 use super::resources::{IdAllocator, StableId, TICK_DT, TickInput};
@@ -21,6 +22,10 @@ pub const GRAVITY: f32 = 120.0;
 pub const DRAG: f32 = 2.2;
 pub const MAX_SPEED: f32 = 480.0;
 pub const SHIP_RADIUS: f32 = 9.0;
+/// The ship's mass in water particles (coupling.rs): heavy enough that full thrust dives it to
+/// the floor of a deep lake and drives it through packed water, light enough that a shallow
+/// lake holds it up and a jet of water carries it off.
+pub const SHIP_MASS: f32 = 200.0;
 /// Fraction of the into-wall speed kept after a bump (the rest is absorbed).
 const WALL_BOUNCE: f32 = 0.2;
 /// Interactors on the ship's hull ring (plus one at its centre).
@@ -96,6 +101,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
         Ship::default(),
         ShipHeat::default(),
         hull,
+        Coupled { mass: SHIP_MASS },
         Body { pos: start, prev_pos: start, vel: Vec2::ZERO },
         SpawnPoint(start),
     ));

@@ -12,7 +12,7 @@ use super::error::ReplayError;
 use crate::game::{Game, GameState};
 
 const MAGIC: &[u8] = b"magmaflow-snapshot\n";
-pub const SNAPSHOT_VERSION: u32 = 2;
+pub const SNAPSHOT_VERSION: u32 = 3;
 /// The largest snapshot file read, bytes.
 pub const MAX_SNAPSHOT_BYTES: u64 = 512 << 20;
 

@@ -42,6 +42,12 @@ pub struct Contacts {
     /// `pairs[a][b]`: the force constants of material a against b (a row for every id, so a
     /// particle's row is looked up unchecked; the table's materials fill theirs).
     pairs: Box<[PairRow; MAX_MATERIALS]>,
+    /// Each material's mass (the table's), for the interactors' reactions.
+    mass: [f32; MAX_MATERIALS],
+    /// The push of the particles back on each interactor of the last `interactor_pairs` (in its
+    /// order): minus the sum of mass times the push each particle got, in mass px (the momentum
+    /// given, times dt).
+    pub(crate) reactions: Vec<Vec2>,
 }
 
 /// Sixteen unit directions for coincident pairs.
@@ -385,7 +391,9 @@ impl Contacts {
         interactors: &[usize],
         law: Law,
     ) {
+        self.reactions.clear();
         for &k in interactors {
+            let mut reaction = Vec2::ZERO;
             let (hk, size) = (grid.hot(k), grid.cold[k].core);
             let at = Vec2::new(hk.x, hk.y);
             for (a, b) in grid.rows_around(at, size + grid.cut_radius()) {
@@ -411,14 +419,19 @@ impl Contacts {
                         unsafe { pair::<false, SLEEP>(&me, law, k, geo, (&grid.hot.radius, &grid.cold)) };
                     if let Some(hit) = hit {
                         add::<false, TOUCHED, SLEEP>(&mut self.sums[j], &hit, hit.to_me, hit.other_mat);
+                        reaction -= hit.to_me * self.mass[hit.other_mat as usize % MAX_MATERIALS];
                     }
                 }
             }
+            self.reactions.push(reaction);
         }
     }
 
     fn fill_pairs(&mut self, t: &MaterialTable, p: &ContactParams) {
         let n = t.len();
+        for (id, m) in t.iter() {
+            self.mass[id.index()] = m.mass;
+        }
         for (a, row) in self.pairs.iter_mut().enumerate().take(n) {
             for (b, pc) in row.iter_mut().enumerate().take(n) {
                 let (ida, idb) = (MaterialId(a as u8), MaterialId(b as u8));

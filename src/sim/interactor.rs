@@ -28,6 +28,9 @@ pub struct InteractorContacts {
     pub heat: f32,
     /// Other interactors it touched (their handle indices, ascending): how entities meet.
     pub interactors: Vec<u32>,
+    /// The particles' push back on it over the tick: the momentum (mass px/s) the contacts gave
+    /// the particles, reversed; what moves an entity with the fluid (two-way coupling).
+    pub push: Vec2,
 }
 
 impl InteractorContacts {
@@ -43,14 +46,20 @@ const MAX_TOUCHING: usize = 16;
 struct Acc {
     counts: [u32; MAX_MATERIALS],
     heat: f32,
+    push: Vec2,
     /// Handle indices of the interactors touched, the first `n_touching` ascending.
     touching: [u32; MAX_TOUCHING],
     n_touching: u8,
 }
 
 impl Acc {
-    const EMPTY: Acc =
-        Acc { counts: [0; MAX_MATERIALS], heat: 0.0, touching: [0; MAX_TOUCHING], n_touching: 0 };
+    const EMPTY: Acc = Acc {
+        counts: [0; MAX_MATERIALS],
+        heat: 0.0,
+        push: Vec2::ZERO,
+        touching: [0; MAX_TOUCHING],
+        n_touching: 0,
+    };
 
     /// Notes another interactor touched (kept sorted, each once, the first 16).
     fn touch(&mut self, index: u32) {
@@ -116,10 +125,19 @@ impl Interactors {
         }
     }
 
-    /// Adds this substep's contacts of every interactor.
-    pub fn record(&mut self, p: &Particles, grid: &Grid, table: &MaterialTable, (dt, bias_max): (f32, f32)) {
+    /// Adds this substep's contacts of every interactor, and `reactions` (the contact stage's,
+    /// in list order) as momentum.
+    pub fn record(
+        &mut self,
+        p: &Particles,
+        grid: &Grid,
+        table: &MaterialTable,
+        reactions: &[Vec2],
+        (dt, bias_max): (f32, f32),
+    ) {
         let widest = self.max_radius(p, table);
-        for (index, acc) in &mut self.list {
+        for ((index, acc), reaction) in self.list.iter_mut().zip(reactions) {
+            acc.push += *reaction / dt;
             let k = grid.inv[p.handles.slot_of_index(*index)] as usize;
             let (hi, size) = (grid.hot(k), grid.cold[k].core);
             let own = table.get(MaterialId(grid.cold[k].mat));
@@ -171,6 +189,6 @@ impl Interactors {
             .map(|m| MaterialCount { material: MaterialId(m as u8), count: acc.counts[m] })
             .collect();
         let interactors = acc.touching[..acc.n_touching as usize].to_vec();
-        InteractorContacts { touched, heat: acc.heat, interactors }
+        InteractorContacts { touched, heat: acc.heat, interactors, push: acc.push }
     }
 }

@@ -189,7 +189,8 @@ impl ParticleWorld {
         if !self.state.interactors.is_empty() {
             let sorted = self.state.interactors.sorted(&self.state.particles, &self.grid);
             self.contacts.interactor_pairs(&self.grid, &sorted, &params);
-            self.state.interactors.record(&self.state.particles, &self.grid, &self.table, (dt, c.bias_max));
+            let (p, reactions) = (&self.state.particles, &self.contacts.reactions);
+            self.state.interactors.record(p, &self.grid, &self.table, reactions, (dt, c.bias_max));
         }
     }
 
