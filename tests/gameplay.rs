@@ -266,3 +266,48 @@ fn a_ship_lost_after_a_checkpoint_restarts_at_the_checkpoint() {
         "and the next starts at the checkpoint, not the level's start"
     );
 }
+
+#[test]
+fn a_lost_ship_restarts_the_scene_as_the_checkpoint_left_it_with_its_score() {
+    // Checkpoint, then a gem and a survivor taken after it, then the ship dies in the magma.
+    let pools = "(material: \"magma\", shape: Rect(min: (150, 150), max: (230, 190)), spacing: 4.0)";
+    let entities = "Checkpoint(pos: (60, 60)), Gem(pos: (92, 120)), Survivor(pos: (115, 186)), \
+                    Survivor(pos: (30, 186)), Exit(pos: (200, 30))";
+    let mut game = level((30.0, 60.0), entities, pools);
+    run(&mut game, 14, input(127, 0, false));
+    assert!(game.view().checkpoints[0].1, "the ship flew through the checkpoint");
+    let at_checkpoint = (result(&mut game).score, game.particles().count_by_material().to_vec());
+    assert_eq!(at_checkpoint.0, 0);
+    run(&mut game, 90, input(0, 127, true));
+    let r = result(&mut game);
+    assert_eq!((r.gems, r.rescued), (1, 1), "the gem and the survivor under it were taken");
+    assert_eq!(game.view().survivors.len(), 1);
+    // Into the magma until the ship is lost.
+    let mut destroyed = 0;
+    for _ in 0..900 {
+        game.step(input(127, 60, false));
+        destroyed += game.messages::<ShipDestroyed>().len();
+        if destroyed > 0 {
+            break;
+        }
+    }
+    assert_eq!(destroyed, 1, "held in the magma the ship explodes");
+    // The scene is back as the checkpoint left it: the gem and the survivor wait again, the
+    // particles are those of that tick, and the score is the checkpoint's less the ship.
+    let r = result(&mut game);
+    assert_eq!((r.gems, r.rescued, r.ships_lost, r.score), (0, 0, 1, 0));
+    assert_eq!(game.view().gems.len(), 1, "the gem is back");
+    assert_eq!(game.view().survivors.len(), 2, "the survivor is back");
+    assert_eq!(game.particles().count_by_material().to_vec(), at_checkpoint.1);
+    let ship = game.ship().unwrap();
+    assert_eq!((ship.pos.x, ship.pos.y), (60.0, 60.0), "the next ship starts at the checkpoint");
+    assert_eq!(game.ship_heat(), 0.0);
+    // Time runs on and the scene plays again: the gem can be taken a second time.
+    assert!(game.tick() > 120);
+    for _ in 0..120 {
+        let to_gem = glam::Vec2::new(92.0, 120.0) - game.ship().unwrap().pos;
+        let stick = to_gem.normalize_or_zero() * 127.0;
+        game.step(input(stick.x as i8, stick.y as i8, false));
+    }
+    assert_eq!(result(&mut game).gems, 1);
+}

@@ -3,7 +3,8 @@
 //! frame allocates nothing once the particle count has peaked.
 
 use crate::game::{
-    CRAWLER_RADIUS, EnemyKind, Game, LevelResult, Outcome, SHIP_RADIUS, SURVIVOR_RADIUS, TURRET_RADIUS,
+    CRAWLER_RADIUS, EnemyKind, Game, LevelResult, Outcome, SHIP_RADIUS, SURVIVOR_RADIUS, SuitKind,
+    TURRET_RADIUS,
 };
 use crate::render::{
     Camera, FoamEvent, FrameScene, Hud, MaterialLook, ParticleSlices, Phase, Sprite, SpriteKind, WallImage,
@@ -40,6 +41,7 @@ const GEM_SPRITE_RADIUS: f32 = 7.0;
 const CHECKPOINT_SPRITE_RADIUS: f32 = 12.0;
 const SWITCH_SPRITE_RADIUS: f32 = 9.0;
 const BEAM_DOT_RADIUS: f32 = 3.0;
+const SUIT_SPRITE_RADIUS: f32 = 9.0;
 const BEAM_DOT_STEP: f32 = 3.0;
 
 /// A laser beam drawn as glowing dots a few px apart from the nose to where it ends.
@@ -51,6 +53,25 @@ fn beam_dots(from: glam::Vec2, to: glam::Vec2) -> impl Iterator<Item = Sprite> {
         kind: SpriteKind::Beam,
         radius: BEAM_DOT_RADIUS,
     })
+}
+
+/// The suit sprite for `suit`.
+fn suit_sprite(suit: SuitKind) -> SpriteKind {
+    match suit {
+        SuitKind::Magma => SpriteKind::MagmaSuit,
+        SuitKind::Water => SpriteKind::WaterSuit,
+        SuitKind::Inverter => SpriteKind::InverterSuit,
+        SuitKind::Magnetic => SpriteKind::MagneticSuit,
+    }
+}
+
+/// The HUD's bottom line: how the level stands, else the suit worn.
+fn hud_message(result: Option<&LevelResult>, suit: Option<SuitKind>) -> String {
+    let message = result_message(result);
+    match suit {
+        Some(suit) if message.is_empty() => format!("{} SUIT", format!("{suit:?}").to_uppercase()),
+        _ => message,
+    }
 }
 
 /// The HUD line for a result: what is left to do, or how the level ended.
@@ -218,6 +239,12 @@ impl SceneBuilder {
         for (from, to) in &view.lasers {
             self.sprites.extend(beam_dots(*from, *to));
         }
+        self.sprites.extend(view.suits.iter().map(|(p, suit)| Sprite {
+            pos: p.to_array(),
+            angle: 0.0,
+            kind: suit_sprite(*suit),
+            radius: SUIT_SPRITE_RADIUS,
+        }));
         let paused = game.paused();
         let time = game.tick() as f32 / crate::game::TICK_HZ as f32;
         let mut scene = FrameScene::new(WallImage { width: w, height: h, bytes: &self.walls, walls_changed });
@@ -225,7 +252,7 @@ impl SceneBuilder {
         scene.particles = self.particles.slices();
         scene.foam = &self.foam;
         scene.sprites = &self.sprites;
-        self.message = result_message(view.result.as_ref());
+        self.message = hud_message(view.result.as_ref(), view.suit);
         let (score, rescued, total) = view.result.map_or((0, 0, 0), |r| (r.score, r.rescued, r.survivors));
         scene.hud = Hud {
             visible: true,

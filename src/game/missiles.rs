@@ -21,6 +21,7 @@ use super::rules::ShipHeat;
 use super::schedule::TickSet;
 use super::ship::{Body, MAX_SPEED, SHIP_RADIUS, Ship};
 use super::state::{StateComponent, StateRegistry};
+use super::suits::Wearing;
 use crate::field::SignedField;
 use crate::input::button;
 
@@ -100,20 +101,31 @@ pub fn install(world: &mut World, schedule: &mut Schedule) {
     ));
 }
 
+/// What `launch` reads and writes of each ship.
+type Launching = (
+    &'static StableId,
+    &'static Ship,
+    &'static Body,
+    &'static mut Launcher,
+    &'static mut ShipHeat,
+    Option<&'static Wearing>,
+);
+
 /// Prepare set: a ship holding fire launches a missile from its nose when its launcher is ready.
 fn launch(
     mut commands: Commands,
     input: Res<TickInput>,
     mut ids: ResMut<IdAllocator>,
     mut particles: ResMut<Particles>,
-    mut ships: Query<(&StableId, &Ship, &Body, &mut Launcher, &mut ShipHeat)>,
+    mut ships: Query<Launching>,
     mut launched: MessageWriter<Launched>,
 ) {
     let mut list: Vec<_> = ships.iter_mut().collect();
     list.sort_by_key(|(id, ..)| **id);
-    for (id, ship, body, mut launcher, mut heat) in list {
+    for (id, ship, body, mut launcher, mut heat, wearing) in list {
         launcher.cooldown = launcher.cooldown.saturating_sub(1);
-        if !input.0.pressed(button::FIRE) || launcher.cooldown > 0 {
+        let sprays = wearing.is_some_and(|w| !w.fires_missiles());
+        if !input.0.pressed(button::FIRE) || launcher.cooldown > 0 || sprays {
             continue;
         }
         launcher.cooldown = FIRE_INTERVAL;

@@ -15,6 +15,7 @@ mod missiles;
 mod particles;
 mod resources;
 mod rules;
+mod scene;
 mod schedule;
 mod ship;
 mod shots;
@@ -22,6 +23,7 @@ mod soft_rock;
 mod spin;
 mod state;
 mod stats;
+mod suits;
 mod survivors;
 mod view;
 
@@ -40,6 +42,7 @@ pub use missiles::{Exploded, Launched, Launcher, MISSILE_SPEED, Missile};
 pub use particles::{Emitter, Particles};
 pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInput};
 pub use rules::ShipHeat;
+pub use scene::Scene;
 pub use schedule::{Tick, TickSet, new_tick_schedule};
 pub use ship::{Body, SHIP_RADIUS, Ship, ShipDestroyed, SpawnPoint};
 pub use shots::{SHOT_HEAT, Shot, ShotDeflected, ShotFired, ShotPopped};
@@ -47,6 +50,7 @@ pub use soft_rock::{BREAK_RADIUS, RockBroken};
 pub use spin::{SPIN_TICKS, Spin};
 pub use state::{ColumnSnapshot, GameState, StateComponent, StateDiff, StateRegistry};
 pub use stats::{EntityStats, MaterialStats, ParticleStats, Stats};
+pub use suits::{COLD_GAIN, MAGNET_PULL, MAGNET_REACH, SPRAY_RATE, SuitKind, SuitPickup, SuitTaken, Wearing};
 pub use survivors::{Cause, Lost, Rescued, SURVIVOR_RADIUS, Survivor, SurvivorState};
 pub use view::{GameView, TickReport};
 
@@ -83,6 +87,8 @@ pub enum EntityKind {
     Switch,
     /// A laser the level mounts.
     Laser,
+    /// A suit waiting to be put on.
+    Suit,
 }
 
 impl StateComponent for EntityKind {
@@ -124,9 +130,13 @@ impl Game {
         shots::install(&mut world, &mut schedule);
         survivors::install(&mut world, &mut schedule, level);
         items::install(&mut world, &mut schedule, level);
+        suits::install(&mut world, &mut schedule, level);
         gates::install(&mut world, &mut schedule, level);
         soft_rock::install(&mut world, &mut schedule, level);
         goal::install(&mut world, &mut schedule, level);
+        if !level.file.is_sandbox() {
+            scene::install(&mut world, &mut schedule);
+        }
         view::install(&mut world, &mut schedule);
 
         Game { world, schedule, paused: false }
@@ -209,6 +219,7 @@ impl Game {
             last_id: self.world.resource::<IdAllocator>().last(),
             sim: self.particles().state().clone(),
             columns: registry.save(&mut self.world),
+            scene: self.world.get_resource::<scene::SceneSave>().and_then(|s| s.0.clone()),
         }
     }
 
@@ -217,31 +228,49 @@ impl Game {
     /// original run gave. On error the game is unchanged where the particle state was refused,
     /// and must not be stepped where an entity was.
     pub fn restore(&mut self, state: &Snapshot) -> Result<(), String> {
-        self.world.resource_mut::<Particles>().0.restore(state.sim.clone()).map_err(|e| e.to_string())?;
-        let registry = self.world.resource::<StateRegistry>().clone();
-        registry.load(&mut self.world, &state.columns, state.last_id)?;
+        self.restore_world(state)?;
         self.world.resource_mut::<TickCount>().0 = state.tick;
         *self.world.resource_mut::<IdAllocator>() = IdAllocator::starting_after(state.last_id);
         self.paused = state.paused;
+        let scene = match &state.scene {
+            Some(saved) => Some(self.checked_scene(saved, state)?),
+            None => None,
+        };
+        if let Some(mut save) = self.world.get_resource_mut::<scene::SceneSave>() {
+            save.0 = scene;
+        }
         Ok(())
     }
 
-    /// Hash of the whole state: the tick, the particle world, then every registered component
-    /// column (entities in stable-id order, each component by its serialised bytes).
+    fn restore_world(&mut self, state: &Snapshot) -> Result<(), String> {
+        self.world.resource_mut::<Particles>().0.restore(state.sim.clone()).map_err(|e| e.to_string())?;
+        let registry = self.world.resource::<StateRegistry>().clone();
+        registry.load(&mut self.world, &state.columns, state.last_id)
+    }
+
+    /// A snapshot's saved scene, put in place once to prove a restart can use it and hashed
+    /// from what it holds; then `state` is put back.
+    fn checked_scene(&mut self, saved: &scene::Scene, state: &Snapshot) -> Result<Box<scene::Scene>, String> {
+        if !self.world.contains_resource::<scene::SceneSave>() {
+            return Err("a saved scene, on a level without scenes".into());
+        }
+        scene::apply(&mut self.world, saved)?;
+        let checked = scene::capture(&mut self.world);
+        self.restore_world(state)?;
+        Ok(Box::new(checked))
+    }
+
+    /// Hash of the whole state: the tick, the particle world, every registered component column
+    /// (entities in stable-id order, each component by its serialised bytes), the saved scene.
     pub fn state_hash(&mut self) -> u64 {
         let registry = self.world.resource::<StateRegistry>().clone();
         let mut h = StateHasher::default();
         h.u64(self.tick());
         h.u64(self.paused as u64);
         h.u64(self.world.resource::<IdAllocator>().last() as u64);
-        h.u64(self.particles().state_hash());
-        for column in registry.save(&mut self.world) {
-            h.bytes(column.name.as_bytes());
-            for (id, bytes) in &column.rows {
-                h.u64(id.0 as u64);
-                h.bytes(bytes);
-            }
-        }
+        let columns = registry.save(&mut self.world);
+        state::hash_world(&mut h, self.particles().state_hash(), &columns);
+        h.u64(self.world.get_resource::<scene::SceneSave>().map_or(0, |s| s.hash()));
         h.finish()
     }
 

@@ -9,13 +9,14 @@ use bevy_ecs::prelude::*;
 use bevy_ecs::message::MessageRegistry;
 use glam::Vec2;
 
-use super::flight::touches;
+use super::flight::{Media, touches};
 use super::interactors::{Heated, Touched};
 use super::particles::Particles;
 use super::resources::{StableId, TICK_DT};
 use super::schedule::TickSet;
 use super::ship::{Body, Ship, ShipDestroyed, SpawnPoint};
 use super::state::{StateComponent, StateRegistry};
+use super::suits::{COLD_GAIN, Wearing};
 use crate::sim::MaterialId;
 
 /// Gauge per unit of heat received by the interactors (full gauge = 1).
@@ -53,6 +54,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule) {
         COOLANTS.iter().filter_map(|name| table.id(name)).collect()
     };
     world.insert_resource(Coolants(coolants));
+    Media::install(world);
     MessageRegistry::register_message::<ShipDestroyed>(world);
     schedule.add_systems((ship_heat, overheat).chain().in_set(TickSet::Rules));
 }
@@ -80,16 +82,24 @@ pub(super) fn heat_of(heated: &[Heated], owner: StableId) -> f32 {
     heated.iter().filter(|m| m.owner == owner).map(|m| m.heat).sum()
 }
 
+/// Rules set: each ship's gauge takes the tick's heat and cooling; in the inverter suit it
+/// measures cold instead (cold fills it, `COLD_GAIN` times as strongly, and magma drains it).
 pub fn ship_heat(
     coolants: Res<Coolants>,
+    media: Res<Media>,
     mut heated: MessageReader<Heated>,
     mut touched: MessageReader<Touched>,
-    mut ships: Query<(&StableId, &mut ShipHeat), With<Ship>>,
+    mut ships: Query<(&StableId, &mut ShipHeat, Option<&Wearing>), With<Ship>>,
 ) {
     let heated: Vec<Heated> = heated.read().copied().collect();
     let touched: Vec<Touched> = touched.read().copied().collect();
-    for (id, mut heat) in &mut ships {
-        heat.gauge = gauge_after(heat.gauge, heat_of(&heated, *id), coolants.cool(&touched, *id));
+    for (id, mut heat, wearing) in &mut ships {
+        let received = heat_of(&heated, *id);
+        heat.gauge = if wearing.is_some_and(Wearing::inverted) {
+            gauge_after(heat.gauge, -received * COLD_GAIN, media.slowed(&touched, *id))
+        } else {
+            gauge_after(heat.gauge, received, coolants.cool(&touched, *id))
+        };
         heat.overheated = if heat.gauge >= 1.0 { heat.overheated.saturating_add(1) } else { 0 };
     }
 }

@@ -9,8 +9,10 @@ use bevy_ecs::prelude::*;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
+use super::hash::StateHasher;
 use super::particles::Particles;
 use super::resources::StableId;
+use super::scene::Scene;
 use crate::sim::{ParticleWorld, SimState};
 
 /// A component that is game state: hashed, snapshotted and checked for non-finite values.
@@ -118,6 +120,19 @@ impl StateRegistry {
     }
 }
 
+/// Hashes the particle world's hash, then every column (entities in stable-id order, each
+/// component by its serialised bytes).
+pub fn hash_world(h: &mut StateHasher, sim_hash: u64, columns: &[ColumnSnapshot]) {
+    h.u64(sim_hash);
+    for column in columns {
+        h.bytes(column.name.as_bytes());
+        for (id, bytes) in &column.rows {
+            h.u64(id.0 as u64);
+            h.bytes(bytes);
+        }
+    }
+}
+
 /// One component type's rows: (entity, postcard bytes), entities in stable-id order.
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct ColumnSnapshot {
@@ -134,6 +149,8 @@ pub struct GameState {
     pub last_id: u32,
     pub sim: SimState,
     pub columns: Vec<ColumnSnapshot>,
+    /// The scene a lost ship restarts (format-2 levels, once the first tick has run).
+    pub scene: Option<Box<Scene>>,
 }
 
 /// One differing part of two game states (the divergence locator's answer).
@@ -158,6 +175,10 @@ impl GameState {
         let mut out: Vec<StateDiff> = Vec::new();
         if (self.tick, self.paused, self.last_id) != (other.tick, other.paused, other.last_id) {
             out.push(StateDiff { part: "game counters (tick, pause, ids)".into(), differing: 1 });
+        }
+        let scene_hash = |s: &GameState| s.scene.as_ref().map(|s| s.hash);
+        if scene_hash(self) != scene_hash(other) {
+            out.push(StateDiff { part: "saved scene".into(), differing: 1 });
         }
         out.extend(
             self.sim.diff(&other.sim).into_iter().map(|d| StateDiff { part: d.part, differing: d.differing }),

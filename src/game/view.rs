@@ -17,6 +17,7 @@ use super::resources::StableId;
 use super::schedule::TickSet;
 use super::ship::Body;
 use super::shots::Shot;
+use super::suits::{SuitKind, SuitPickup, Wearing};
 use super::survivors::{Survivor, SurvivorState};
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -39,6 +40,10 @@ pub struct GameView {
     pub shots: Vec<Vec2>,
     /// Laser beams firing: from the nose to where each ends.
     pub lasers: Vec<(Vec2, Vec2)>,
+    /// Suits lying in the cave.
+    pub suits: Vec<(Vec2, SuitKind)>,
+    /// The suit the ship wears.
+    pub suit: Option<SuitKind>,
     /// `None` on a sandbox level (format 1).
     pub result: Option<LevelResult>,
     /// What happened this tick (for sound).
@@ -115,6 +120,12 @@ impl Game {
         let shots = by_id(q.iter(world).map(|(id, _, b)| (id, b.pos)));
         let mut q = world.query::<(&StableId, &Beam)>();
         let lasers = by_id(q.iter(world).filter(|(_, b)| b.on).map(|(id, b)| (id, (b.from, b.to))));
+        let mut q = world.query::<(&StableId, &SuitPickup, &Body)>();
+        let suits = by_id(q.iter(world).map(|(id, s, b)| (id, (b.pos, s.suit))));
+        let suit = {
+            let mut q = world.query::<(&StableId, &Wearing)>();
+            q.iter(world).min_by_key(|(id, _)| **id).and_then(|(_, w)| w.suit)
+        };
         let mut q = world.query::<&Goal>();
         let result = q.iter(world).next().map(|g| LevelResult::of(g, tick));
         GameView {
@@ -127,6 +138,8 @@ impl Game {
             enemies,
             shots,
             lasers,
+            suits,
+            suit,
             result,
             report: *world.resource::<TickReport>(),
         }

@@ -12,7 +12,7 @@ use std::path::Path;
 pub use error::{LevelError, LevelErrors};
 pub use locate::{Locations, TextPos, locate};
 pub use raster::{lattice_points, rasterise_soft_rock, rasterise_walls};
-pub use schema::{Base, Emitter, EntitySpec, LEVEL_VERSION, LevelFile, Pool, Shape, WallShape};
+pub use schema::{Base, Emitter, EntitySpec, LEVEL_VERSION, LevelFile, Pool, Shape, SuitKind, WallShape};
 
 use crate::field::WallMap;
 use crate::sim::MaterialTable;

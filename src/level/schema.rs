@@ -87,6 +87,22 @@ pub enum EntitySpec {
         #[serde(default)]
         vents: Vec<String>,
     },
+    /// A suit for the ship to put on by touching it: `suit: Magma`, `Water`, `Inverter` or
+    /// `Magnetic`.
+    Suit { pos: (f32, f32), suit: SuitKind },
+}
+
+/// What a suit does to the ship that wears it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Deserialize, serde::Serialize)]
+pub enum SuitKind {
+    /// Fire sprays magma (for ice levels).
+    Magma,
+    /// Fire sprays water.
+    Water,
+    /// Magma is safe and cold is deadly: the gauge measures cold.
+    Inverter,
+    /// Magnetic liquid is pushed away instead of pulled in.
+    Magnetic,
 }
 
 impl EntitySpec {
@@ -99,6 +115,7 @@ impl EntitySpec {
             | EntitySpec::Turret { pos }
             | EntitySpec::Crawler { pos }
             | EntitySpec::Switch { pos, .. }
+            | EntitySpec::Suit { pos, .. }
             | EntitySpec::Laser { pos, .. } => *pos,
         }
     }

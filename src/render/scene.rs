@@ -119,6 +119,11 @@ pub enum SpriteKind {
     SwitchThrown = 12,
     /// One dot of a laser beam.
     Beam = 13,
+    /// Suits lying in the cave, one colour each.
+    MagmaSuit = 14,
+    WaterSuit = 15,
+    InverterSuit = 16,
+    MagneticSuit = 17,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

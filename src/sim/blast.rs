@@ -7,7 +7,7 @@
 
 use super::config::Parallelism;
 use super::contact::tie_break;
-use super::material::{MaterialTable, Phase};
+use super::material::{MaterialId, MaterialTable, Phase};
 use super::par::for_chunks;
 use super::sleep;
 use super::store::{Particles, flag};
@@ -21,6 +21,8 @@ pub struct Blast {
     pub impulse: f32,
     /// Enthalpy per unit mass added at the centre, falling off likewise.
     pub heat: f32,
+    /// Only particles of this material feel it (a magnet); `None`: all.
+    pub only: Option<MaterialId>,
 }
 
 /// Applies `blasts` to every live, non-interactor particle: pushes free ones, heats all.
@@ -40,6 +42,9 @@ pub fn apply_blasts(p: &mut Particles, table: &MaterialTable, blasts: &[Blast], 
             }
             let mut heated = false;
             for b in blasts {
+                if b.only.is_some_and(|only| only != mats[i]) {
+                    continue;
+                }
                 let off = pos[i] - b.centre;
                 let d = off.length();
                 if d >= b.radius {

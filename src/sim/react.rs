@@ -176,6 +176,7 @@ impl React {
                             radius: x.radius,
                             impulse: x.impulse,
                             heat: x.heat,
+                            only: None,
                         });
                     }
                 }

@@ -271,12 +271,21 @@ impl ParticleWorld {
     /// Pushes free particles within `radius` away from `centre` (velocity change `impulse` px/s
     /// at the centre, falling linearly).
     pub fn blast(&mut self, centre: Vec2, radius: f32, impulse: f32) {
-        if !(centre.is_finite() && radius > 0.0 && impulse.is_finite()) {
+        self.push_within(Blast { centre, radius, impulse, heat: 0.0, only: None });
+    }
+
+    /// [`blast`](Self::blast) for the particles of `material` only; a negative `impulse` pulls
+    /// them toward `centre` (a magnet, applied each tick).
+    pub fn push_material(&mut self, material: MaterialId, centre: Vec2, radius: f32, impulse: f32) {
+        self.push_within(Blast { centre, radius, impulse, heat: 0.0, only: Some(material) });
+    }
+
+    fn push_within(&mut self, b: Blast) {
+        if !(b.centre.is_finite() && b.radius > 0.0 && b.impulse.is_finite()) {
             return;
         }
-        let b = [Blast { centre, radius, impulse, heat: 0.0 }];
         let dt = self.substep_dt();
-        blast::apply_blasts(&mut self.state.particles, &self.table, &b, dt, self.config.parallelism);
+        blast::apply_blasts(&mut self.state.particles, &self.table, &[b], dt, self.config.parallelism);
     }
 
     /// Clears the wall pixels in `rect` and, with `into`, fills them with particles of that

@@ -144,6 +144,20 @@ fn fs_main(v: VOut) -> @location(0) vec4<f32> {
             acc = over(acc, vec3<f32>(1.0, 0.2, 0.15), smoothstep(1.0, 0.0, dot) * 0.5);
             acc = over(acc, vec3<f32>(1.0, 0.9, 0.85), coverage(dot));
         }
+        case 14u, 15u, 16u, 17u: {
+            // Suit: a capsule in a glowing ring, coloured by what it does (magma orange, water
+            // blue, inverter white over blue, magnetic violet).
+            let colors = array<vec3<f32>, 4>(
+                vec3<f32>(1.0, 0.45, 0.1), vec3<f32>(0.3, 0.6, 1.0),
+                vec3<f32>(0.9, 0.95, 1.0), vec3<f32>(0.7, 0.35, 0.95));
+            let color = colors[v.kind - 14u];
+            let ring = abs(length(p) - 0.82) - 0.08;
+            let capsule = sd_segment(p, vec2<f32>(0.0, -0.3), vec2<f32>(0.0, 0.3), 0.32);
+            acc = over(acc, color, smoothstep(0.5, 0.0, ring) * 0.35);
+            acc = over(acc, color, coverage(ring));
+            acc = over(acc, color, coverage(capsule));
+            acc = over(acc, vec3<f32>(1.0, 1.0, 1.0), coverage(sd_circle(p - vec2<f32>(-0.1, -0.25), 0.09)));
+        }
         case 10u: {
             // Enemy shot: a hot pink-orange ball with a glow.
             let ball = sd_circle(p, 0.45);
