@@ -279,3 +279,35 @@ fn a_spinning_ship_bores_through_soft_rock_it_presses_against() {
     assert!(walls_split(&spun, DIVIDER).0 < before, "the spin bored into the rock");
     assert!(ship.x > 130.0, "and the ship came out the far side at {ship}");
 }
+
+/// The test box with a soft divider, toxic gas filling the left of it and, with `lit`, a little
+/// magma under the gas; the ship parked at the right.
+fn gas_against_soft_rock(lit: bool) -> Game {
+    let gas = "(material: \"toxic_gas\", shape: Rect(min: (12, 60), max: (108, 190)), spacing: 4.0)";
+    let magma = ", (material: \"magma\", shape: Rect(min: (12, 182), max: (40, 190)), spacing: 4.0)";
+    let pools = format!("{gas}{}", if lit { magma } else { "" });
+    common::box_game((200.0, 100.0), &dividing_wall("Soft"), EXIT, &pools)
+}
+
+#[test]
+fn magma_lights_gas_and_the_fire_runs_through_it_to_break_soft_rock() {
+    let mut game = gas_against_soft_rock(true);
+    let gas = count(&game, "toxic_gas");
+    let (mut log, mut most_fire) = (Log::default(), 0);
+    for _ in 0..90 {
+        run(&mut game, 1, |_| InputFrame::NEUTRAL, &mut log);
+        most_fire = most_fire.max(count(&game, "fire"));
+    }
+    let burnt = gas - count(&game, "toxic_gas");
+    assert!(most_fire > 100, "the fire spread through the gas: {most_fire} burning at once");
+    assert!(burnt > gas * 9 / 10, "the fuse burnt the gas up: {burnt} of {gas}");
+    assert!(!log.broken.is_empty(), "the flames reached the soft rock and broke it");
+    let (inside, _) = walls_split(&game, DIVIDER);
+    assert!(inside < 20 * 184, "soft rock was eaten away: {inside} px left");
+    // Unlit, the same gas only drifts, and the wall stands whole.
+    let mut dark = gas_against_soft_rock(false);
+    let mut log = Log::default();
+    run(&mut dark, 90, |_| InputFrame::NEUTRAL, &mut log);
+    assert!(log.broken.is_empty() && count(&dark, "fire") == 0);
+    assert_eq!(walls_split(&dark, DIVIDER).0, 20 * 184);
+}

@@ -3,8 +3,8 @@
 //! frame allocates nothing once the particle count has peaked.
 
 use crate::game::{
-    CRAWLER_RADIUS, EnemyKind, Game, LevelResult, Outcome, SHIP_RADIUS, SURVIVOR_RADIUS, SuitKind,
-    TURRET_RADIUS,
+    CRAWLER_RADIUS, EnemyKind, Game, LevelResult, Outcome, POD_RADIUS, SHIP_RADIUS, SURVIVOR_RADIUS,
+    SuitKind, TURRET_RADIUS,
 };
 use crate::render::{
     Camera, FoamEvent, FrameScene, Hud, MaterialLook, ParticleSlices, Phase, Sprite, SpriteKind, WallImage,
@@ -239,6 +239,12 @@ impl SceneBuilder {
         for (from, to) in &view.lasers {
             self.sprites.extend(beam_dots(*from, *to));
         }
+        self.sprites.extend(view.pods.iter().map(|(p, full)| Sprite {
+            pos: p.to_array(),
+            angle: 0.0,
+            kind: if *full > 0.0 { SpriteKind::PodFull } else { SpriteKind::Pod },
+            radius: POD_RADIUS * 1.4,
+        }));
         self.sprites.extend(view.suits.iter().map(|(p, suit)| Sprite {
             pos: p.to_array(),
             angle: 0.0,

@@ -91,6 +91,16 @@ impl Rect {
         self.x1 <= self.x0 || self.y1 <= self.y0
     }
 
+    /// The smallest rectangle holding both.
+    pub fn union(&self, other: Rect) -> Rect {
+        Rect {
+            x0: self.x0.min(other.x0),
+            y0: self.y0.min(other.y0),
+            x1: self.x1.max(other.x1),
+            y1: self.y1.max(other.y1),
+        }
+    }
+
     /// This rectangle grown by `by` pixels on every side, clipped to a `width` x `height` map.
     pub fn grow_clipped(&self, by: u32, width: u32, height: u32) -> Rect {
         Rect {

@@ -32,6 +32,26 @@ pub(super) fn fly_straight(field: &SignedField, body: &mut Body, radius: f32, ma
     }
 }
 
+/// Fraction of the into-wall speed a sliding body keeps after a bump (the rest is absorbed).
+const WALL_BOUNCE: f32 = 0.2;
+
+/// Moves `body` one tick along its velocity, sliding along the walls it meets (the ship, loose
+/// items): sub-steps keep each move under half the radius, so it cannot pass through thin rock.
+pub(super) fn slide(field: &SignedField, body: &mut Body, radius: f32) {
+    let travel = body.vel * TICK_DT;
+    let steps = (travel.length() / (radius * 0.5)).ceil().max(1.0) as u32;
+    for _ in 0..steps {
+        body.pos += travel / steps as f32;
+        if let Some(push) = field.push_out(body.pos, radius) {
+            body.pos += push.normal * push.depth;
+            let into = body.vel.dot(push.normal);
+            if into < 0.0 {
+                body.vel -= push.normal * into * (1.0 + WALL_BOUNCE);
+            }
+        }
+    }
+}
+
 /// `vel` turned toward `target` (seen from `pos`) by at most `max_turn` radians, its speed
 /// kept.
 pub(super) fn steer(vel: Vec2, pos: Vec2, target: Vec2, max_turn: f32) -> Vec2 {

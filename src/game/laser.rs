@@ -86,7 +86,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
             .before(super::interactors::follow_entities),
         melt_soft_rock
             .in_set(TickSet::Field)
-            .after(super::soft_rock::break_soft_rock)
+            .after(super::soft_rock::burn_soft_rock)
             .before(super::view::report),
     ));
 }
@@ -111,7 +111,7 @@ fn aim_and_heat(
 }
 
 /// Prepare set: each mounted laser casts its beam and heats what lies on it, in id order.
-fn fire_mounted(
+pub(super) fn fire_mounted(
     mut particles: ResMut<Particles>,
     mut lasers: Query<(&StableId, &MountedLaser, &Body, &mut Beam)>,
 ) {

@@ -13,6 +13,7 @@ mod items;
 mod laser;
 mod missiles;
 mod particles;
+mod pods;
 mod resources;
 mod rules;
 mod scene;
@@ -40,6 +41,7 @@ pub use items::{Checkpoint, CheckpointReached, Gem, GemCollected};
 pub use laser::{Beam, LASER_RANGE, MountedLaser};
 pub use missiles::{Exploded, Launched, Launcher, MISSILE_SPEED, Missile};
 pub use particles::{Emitter, Particles};
+pub use pods::{POD_CAPACITY, POD_RADIUS, Pod, PodBurst};
 pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInput};
 pub use rules::ShipHeat;
 pub use scene::Scene;
@@ -89,6 +91,8 @@ pub enum EntityKind {
     Laser,
     /// A suit waiting to be put on.
     Suit,
+    /// A pod for the claw to carry.
+    Pod,
 }
 
 impl StateComponent for EntityKind {
@@ -131,6 +135,7 @@ impl Game {
         survivors::install(&mut world, &mut schedule, level);
         items::install(&mut world, &mut schedule, level);
         suits::install(&mut world, &mut schedule, level);
+        pods::install(&mut world, &mut schedule, level);
         gates::install(&mut world, &mut schedule, level);
         soft_rock::install(&mut world, &mut schedule, level);
         goal::install(&mut world, &mut schedule, level);

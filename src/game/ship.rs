@@ -6,6 +6,7 @@ use glam::Vec2;
 
 use super::EntityKind;
 use super::coupling::Coupled;
+use super::flight::slide;
 use super::interactors::Interactors;
 use super::particles::Particles;
 use super::resources::{IdAllocator, StableId, TICK_DT, TickInput};
@@ -26,8 +27,6 @@ pub const SHIP_RADIUS: f32 = 9.0;
 /// the floor of a deep lake and drives it through packed water, light enough that a shallow
 /// lake holds it up and a jet of water carries it off.
 pub const SHIP_MASS: f32 = 200.0;
-/// Fraction of the into-wall speed kept after a bump (the rest is absorbed).
-const WALL_BOUNCE: f32 = 0.2;
 /// Interactors on the ship's hull ring (plus one at its centre).
 const SHIP_INTERACTORS: usize = 8;
 const SHIP_INTERACTOR_RADIUS: f32 = 3.0;
@@ -127,18 +126,6 @@ pub fn ship_motion(particles: Res<Particles>, mut ships: Query<(&Ship, &mut Body
         body.prev_pos = body.pos;
         let accel = ship.intent + Vec2::new(0.0, GRAVITY) - body.vel * DRAG;
         body.vel = (body.vel + accel * TICK_DT).clamp_length_max(MAX_SPEED);
-        // Sub-steps keep each move under the ship's radius so it cannot pass through thin rock.
-        let travel = body.vel * TICK_DT;
-        let steps = (travel.length() / (SHIP_RADIUS * 0.5)).ceil().max(1.0) as u32;
-        for _ in 0..steps {
-            body.pos += travel / steps as f32;
-            if let Some(push) = field.push_out(body.pos, SHIP_RADIUS) {
-                body.pos += push.normal * push.depth;
-                let into = body.vel.dot(push.normal);
-                if into < 0.0 {
-                    body.vel -= push.normal * into * (1.0 + WALL_BOUNCE);
-                }
-            }
-        }
+        slide(field, &mut body, SHIP_RADIUS);
     }
 }

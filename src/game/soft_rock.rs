@@ -1,6 +1,7 @@
 //! Soft rock: wall that a blast breaks. A missile's explosion or an explosive's blast clears the
-//! level's soft-rock pixels within `BREAK_RADIUS` of it, and the distance field is recomputed
-//! around the hole, so fluid flows in and the ship flies through.
+//! level's soft-rock pixels within `BREAK_RADIUS` of it, and fire (burning gas) eats the soft
+//! rock it licks, `FIRE_BREAK_RADIUS` around each flame touching it; the distance field is
+//! recomputed around the hole, so fluid flows in and the ship flies through.
 
 use bevy_ecs::message::MessageRegistry;
 use bevy_ecs::prelude::*;
@@ -15,6 +16,11 @@ use crate::sim::{MaterialId, Melted, ParticleWorld};
 
 /// How far from a blast's centre soft rock breaks, px.
 pub const BREAK_RADIUS: f32 = 18.0;
+/// How far around a flame touching soft rock it breaks, px.
+pub const FIRE_BREAK_RADIUS: f32 = 4.0;
+/// Flames that break rock in one tick, at most (the first in slot order): a fire front against
+/// a wall is a few dozen, and each pixel of the update is tested against every one.
+const FLAMES_PER_TICK: usize = 32;
 
 /// The level's soft rock as painted; what still stands of it is what is still wall.
 #[derive(Resource)]
@@ -30,8 +36,14 @@ pub struct RockBroken {
 pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
     MessageRegistry::register_message::<RockBroken>(world);
     world.insert_resource(SoftRock(level.soft.clone()));
+    let fire = world.resource::<Particles>().0.table().id("fire");
+    world.insert_resource(Flame(fire));
     schedule.add_systems(
-        break_soft_rock.in_set(TickSet::Field).after(super::gates::open_gates).before(super::view::report),
+        (break_soft_rock, burn_soft_rock)
+            .chain()
+            .in_set(TickSet::Field)
+            .after(super::gates::open_gates)
+            .before(super::view::report),
     );
 }
 
@@ -61,6 +73,53 @@ pub(super) fn break_soft_rock(
         if pixels > 0 {
             broken.write(RockBroken { at, pixels });
         }
+    }
+}
+
+/// The burning material, if the table has one.
+#[derive(Resource, Clone, Copy)]
+pub(super) struct Flame(Option<MaterialId>);
+
+/// Field set: flames touching soft rock break it around them (one update over all of them).
+pub(super) fn burn_soft_rock(
+    mut particles: ResMut<Particles>,
+    soft: Res<SoftRock>,
+    flame: Res<Flame>,
+    mut broken: MessageWriter<RockBroken>,
+) {
+    let Some(fire) = flame.0 else { return };
+    let sim = &particles.0;
+    if sim.count_by_material()[fire.index()] == 0 {
+        return;
+    }
+    let reach = FIRE_BREAK_RADIUS + sim.table().get(fire).radius;
+    let (w, h) = (soft.0.width() as f32, soft.0.height() as f32);
+    let standing = |q: Vec2| {
+        let inside = q.x >= 0.0 && q.y >= 0.0 && q.x < w && q.y < h;
+        inside && soft.0.is_wall(q.x as u32, q.y as u32) && sim.walls().is_wall(q.x as u32, q.y as u32)
+    };
+    let touching = |p: &Vec2| {
+        [Vec2::ZERO, Vec2::X, -Vec2::X, Vec2::Y, -Vec2::Y].iter().any(|d| standing(*p + *d * reach))
+    };
+    let flames: Vec<Vec2> = sim
+        .positions()
+        .iter()
+        .zip(sim.material_ids())
+        .filter(|(p, m)| **m == fire && touching(p))
+        .map(|(p, _)| *p)
+        .take(FLAMES_PER_TICK)
+        .collect();
+    let Some(&first) = flames.first() else { return };
+    let rect =
+        flames.iter().fold(disc_rect(first, reach, &soft.0), |r, p| r.union(disc_rect(*p, reach, &soft.0)));
+    let r2 = reach * reach;
+    let within = |x: u32, y: u32| {
+        let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+        flames.iter().any(|f| f.distance_squared(c) <= r2)
+    };
+    let pixels = particles.0.melt_walls_where(rect, None, |x, y| soft.0.is_wall(x, y) && within(x, y)).pixels;
+    if pixels > 0 {
+        broken.write(RockBroken { at: first, pixels });
     }
 }
 

@@ -113,7 +113,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
 }
 
 /// Rules set: a suit the ship touches is put on (replacing the one worn) and leaves the cave.
-fn take_suits(
+pub(super) fn take_suits(
     mut commands: Commands,
     mut hits: MessageReader<EntityHit>,
     mut particles: ResMut<Particles>,

@@ -1,6 +1,6 @@
 //! Survivors (the talk's "Shooter overview": a cave-rescue shooter): they stand where the level
 //! puts them until the ship's claw takes them (the grab button held while the ship's
-//! interactors touch theirs), or magma, toxic gas, a missile or an enemy's shot reaches their
+//! interactors touch theirs), or magma, toxic gas, fire, a missile or an enemy's shot reaches their
 //! own interactors.
 //! Every rescue and loss is a message, and both come from interactor contacts only.
 
@@ -22,7 +22,7 @@ use crate::sim::MaterialId;
 pub const SURVIVOR_RADIUS: f32 = 5.0;
 const SURVIVOR_RING: Ring = Ring { radius: SURVIVOR_RADIUS, count: 6, each: 2.5 };
 /// What kills a survivor on touch.
-const LETHAL: [&str; 2] = ["magma", "toxic_gas"];
+const LETHAL: [&str; 3] = ["magma", "toxic_gas", "fire"];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum SurvivorState {

@@ -13,6 +13,7 @@ use super::goal::{Exit, Finished, Goal, LevelResult, Outcome, TickEvents};
 use super::items::{Checkpoint, Gem};
 use super::laser::Beam;
 use super::missiles::{Exploded, Launched, Missile};
+use super::pods::{POD_CAPACITY, Pod};
 use super::resources::StableId;
 use super::schedule::TickSet;
 use super::ship::Body;
@@ -44,6 +45,8 @@ pub struct GameView {
     pub suits: Vec<(Vec2, SuitKind)>,
     /// The suit the ship wears.
     pub suit: Option<SuitKind>,
+    /// Pods: position and how full (0..=1).
+    pub pods: Vec<(Vec2, f32)>,
     /// `None` on a sandbox level (format 1).
     pub result: Option<LevelResult>,
     /// What happened this tick (for sound).
@@ -126,6 +129,9 @@ impl Game {
             let mut q = world.query::<(&StableId, &Wearing)>();
             q.iter(world).min_by_key(|(id, _)| **id).and_then(|(_, w)| w.suit)
         };
+        let mut q = world.query::<(&StableId, &Pod, &Body)>();
+        let full = |p: &Pod| p.amount as f32 / POD_CAPACITY as f32;
+        let pods = by_id(q.iter(world).map(|(id, p, b)| (id, (b.pos, full(p)))));
         let mut q = world.query::<&Goal>();
         let result = q.iter(world).next().map(|g| LevelResult::of(g, tick));
         GameView {
@@ -140,6 +146,7 @@ impl Game {
             lasers,
             suits,
             suit,
+            pods,
             result,
             report: *world.resource::<TickReport>(),
         }

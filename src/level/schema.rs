@@ -90,6 +90,9 @@ pub enum EntitySpec {
     /// A suit for the ship to put on by touching it: `suit: Magma`, `Water`, `Inverter` or
     /// `Magnetic`.
     Suit { pos: (f32, f32), suit: SuitKind },
+    /// A pod for the claw to carry: it soaks up the water or magma it touches and bursts where
+    /// it is dropped.
+    Pod { pos: (f32, f32) },
 }
 
 /// What a suit does to the ship that wears it.
@@ -116,6 +119,7 @@ impl EntitySpec {
             | EntitySpec::Crawler { pos }
             | EntitySpec::Switch { pos, .. }
             | EntitySpec::Suit { pos, .. }
+            | EntitySpec::Pod { pos }
             | EntitySpec::Laser { pos, .. } => *pos,
         }
     }

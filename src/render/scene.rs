@@ -124,6 +124,9 @@ pub enum SpriteKind {
     WaterSuit = 15,
     InverterSuit = 16,
     MagneticSuit = 17,
+    /// A pod the claw carries, empty and holding what it soaked up.
+    Pod = 18,
+    PodFull = 19,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -430,6 +430,7 @@ mod tests {
             "steam",
             "explosive",
             "interactor",
+            "fire",
         ] {
             assert!(shipped.id(name).is_some(), "{name} missing from assets/materials.ron");
         }

@@ -227,13 +227,14 @@ pub fn mixing(n: usize) -> Scene {
     let (x0, fy) = (s.interior.x0 as f32 + R, floor_y(s.interior));
     // Shares of n by material: liquids first, then solids, gases, explosive.
     let parts = [
-        ("water", 0.30),
+        ("water", 0.28),
         ("magnetic_liquid", 0.10),
         ("magma", 0.20),
         ("ice", 0.10),
         ("rock", 0.10),
         ("steam", 0.08),
         ("toxic_gas", 0.06),
+        ("fire", 0.02),
         ("explosive", 0.06),
     ];
     let slot_w = iw / parts.len() as f32;
@@ -242,7 +243,8 @@ pub fn mixing(n: usize) -> Scene {
         let cols = ((slot_w - 4.0 * R) / (2.0 * R)).floor().max(1.0) as usize;
         let rows = count.div_ceil(cols);
         let bx = x0 + k as f32 * slot_w;
-        let by = if name.ends_with("gas") || *name == "steam" { fy - 0.35 * (height as f32) } else { fy };
+        let gas = name.ends_with("gas") || ["steam", "fire"].contains(name);
+        let by = if gas { fy - 0.35 * (height as f32) } else { fy };
         hex_block(&mut s.world, mat(name), bx, by, cols, rows, None);
     }
     for k in 0..8 {

@@ -15,7 +15,7 @@ use super::react::{React, ReactOutput};
 use super::sleep;
 use super::stage::StageTimes;
 use super::state::SimState;
-use super::store::{Handle, NewParticle, Particles};
+use super::store::{Handle, NewParticle, Particles, flag};
 use crate::field::testmaps::SplitMix64;
 use crate::field::{Rect, SignedField, Tiles, WallMap};
 use glam::Vec2;
@@ -241,6 +241,22 @@ impl ParticleWorld {
         self.state.counts[self.state.particles.material[s].index()] -= 1;
         self.state.particles.remove_now(s);
         true
+    }
+
+    /// Removes up to `max` live particles of `material` within `radius` of `centre`, nearest
+    /// first (ties by handle index); returns how many (a pod soaking up fluid).
+    pub fn absorb(&mut self, material: MaterialId, centre: Vec2, radius: f32, max: u32) -> u32 {
+        let p = &self.state.particles;
+        let r2 = radius * radius;
+        let mut near: Vec<(f32, u32)> = (0..p.len())
+            .filter(|&s| p.material[s] == material && p.flags[s] & flag::DEAD == 0)
+            .map(|s| (p.pos[s].distance_squared(centre), p.handle[s]))
+            .filter(|(d2, _)| *d2 < r2)
+            .collect();
+        near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let handles: Vec<Handle> =
+            near.iter().take(max as usize).map(|(_, i)| p.handles.handle_of_index(*i)).collect();
+        handles.into_iter().filter(|h| self.despawn(*h)).count() as u32
     }
 
     /// Sets a particle's temperature (scenes, the editor). False if `h` is stale.

@@ -158,6 +158,16 @@ fn fs_main(v: VOut) -> @location(0) vec4<f32> {
             acc = over(acc, color, coverage(capsule));
             acc = over(acc, vec3<f32>(1.0, 1.0, 1.0), coverage(sd_circle(p - vec2<f32>(-0.1, -0.25), 0.09)));
         }
+        case 18u, 19u: {
+            // Pod: a grey shell, empty (18) or holding what it soaked up (19).
+            let shell = sd_circle(p, 0.8);
+            let inner = sd_circle(p, 0.6);
+            acc = over(acc, vec3<f32>(0.62, 0.64, 0.7), coverage(shell));
+            acc = over(acc, vec3<f32>(0.12, 0.13, 0.16), coverage(inner));
+            if (v.kind == 19u) {
+                acc = over(acc, vec3<f32>(0.35, 0.75, 1.0), coverage(max(inner, -p.y)));
+            }
+        }
         case 10u: {
             // Enemy shot: a hot pink-orange ball with a glow.
             let ball = sd_circle(p, 0.45);
