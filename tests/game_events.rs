@@ -76,3 +76,29 @@ fn magma_poured_on_water_sizzles() {
     let rock = game.stats().particles.count("rock");
     assert!(rock > 20, "the reaction left only {rock} rock particles");
 }
+
+#[test]
+fn pickups_switches_and_bursting_pods_are_heard() {
+    // The ship falls through a gem onto a switch; a pod it then drops bursts.
+    let entities = "Exit(pos: (200, 40)), Gem(pos: (120, 120)), Switch(pos: (120, 184)), Pod(pos: (60, 184))";
+    let mut game = common::box_game((120.0, 80.0), "", entities, "");
+    let mut heard = listen(&mut game, InputFrame { move_y: 127, ..InputFrame::NEUTRAL }, 60);
+    assert!(heard.contains(&SoundEvent::Pickup), "the gem was heard taken");
+    assert!(heard.contains(&SoundEvent::SwitchThrown), "the switch was heard thrown");
+    let grab = magmaflow::input::button::GRAB;
+    listen(&mut game, InputFrame { move_x: -127, buttons: grab, ..InputFrame::NEUTRAL }, 40);
+    assert!(!game.view().pods.is_empty() && game.view().pods[0].0.x < 40.0, "the claw carried the pod off");
+    heard = listen(&mut game, InputFrame::NEUTRAL, 1);
+    assert!(game.view().pods.is_empty(), "let go, it burst");
+    assert!(heard.contains(&SoundEvent::Splash { strength: 1.0 }), "with a splash");
+}
+
+/// Steps `ticks` times with `frame`; every sound event of those ticks.
+fn listen(game: &mut Game, frame: InputFrame, ticks: u32) -> Vec<SoundEvent> {
+    let mut heard = Vec::new();
+    for _ in 0..ticks {
+        game.step(frame);
+        tick_sounds(game, &mut heard);
+    }
+    heard
+}

@@ -1,6 +1,6 @@
 //! Turns each tick's simulation and game events into sound events: reactions named "sizzle"
 //! in the material table (magma meeting water), the strongest splashes, explosions, the
-//! ship's overheat warning, rescues and a ship destroyed. The game knows nothing of audio; this reads what it reports.
+//! ship's overheat warning, rescues, a ship destroyed, pickups, switches and bursting pods. The game knows nothing of audio; this reads what it reports.
 
 use super::scene::FOAM_FULL;
 use crate::audio::SoundEvent;
@@ -45,6 +45,9 @@ pub fn tick_sounds(game: &mut Game, out: &mut Vec<SoundEvent>) {
     out.extend(std::iter::repeat_n(SoundEvent::Rescue, report.rescued as usize));
     out.extend(std::iter::repeat_n(SoundEvent::ShipDestroyed, report.ships_destroyed as usize));
     out.extend(std::iter::repeat_n(SoundEvent::MissileLaunch, report.missiles_launched as usize));
+    out.extend(std::iter::repeat_n(SoundEvent::Pickup, report.pickups as usize));
+    out.extend(std::iter::repeat_n(SoundEvent::SwitchThrown, report.switches_thrown as usize));
+    out.extend(std::iter::repeat_n(SoundEvent::Splash { strength: 1.0 }, report.pods_burst as usize));
     out.extend(std::iter::repeat_n(
         SoundEvent::Explosion { size: MISSILE_BLAST_SOUND },
         report.missiles_exploded as usize,

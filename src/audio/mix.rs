@@ -28,6 +28,9 @@ pub enum SoundEvent {
     Rescue,
     OverheatWarning,
     ShipDestroyed,
+    /// A gem, suit or checkpoint taken.
+    Pickup,
+    SwitchThrown,
 }
 
 /// One sound to start now.
@@ -102,6 +105,7 @@ pub fn plan(events: &[SoundEvent], state: &mut MixState) -> Vec<Cue> {
     let mut splashes: Vec<f32> = Vec::new();
     let mut blasts: Vec<f32> = Vec::new();
     let (mut launches, mut rescues, mut deaths, mut overheat) = (0, 0, 0, false);
+    let (mut pickups, mut switches) = (0, 0);
     for e in events {
         match *e {
             SoundEvent::Sizzle { count } => sizzles = sizzles.saturating_add(count),
@@ -111,11 +115,15 @@ pub fn plan(events: &[SoundEvent], state: &mut MixState) -> Vec<Cue> {
             SoundEvent::Rescue => rescues += 1,
             SoundEvent::ShipDestroyed => deaths += 1,
             SoundEvent::OverheatWarning => overheat = true,
+            SoundEvent::Pickup => pickups += 1,
+            SoundEvent::SwitchThrown => switches += 1,
         }
     }
     let mut cues = Vec::new();
     cues.extend(repeated(SoundId::ShipDestroyed, deaths, 1.0));
     cues.extend(repeated(SoundId::Rescue, rescues, 0.8));
+    cues.extend(repeated(SoundId::Switch, switches, 0.8));
+    cues.extend(repeated(SoundId::Pickup, pickups, 0.6));
     if overheat && state.last_overheat.is_none_or(|t| tick - t >= OVERHEAT_INTERVAL) {
         state.last_overheat = Some(tick);
         cues.push(Cue { sound: SoundId::OverheatWarning, gain: 0.7, rate: 1.0 });
@@ -155,6 +163,8 @@ mod tests {
             (SoundEvent::Rescue, SoundId::Rescue, 0.8),
             (SoundEvent::OverheatWarning, SoundId::OverheatWarning, 0.7),
             (SoundEvent::ShipDestroyed, SoundId::ShipDestroyed, 1.0),
+            (SoundEvent::Pickup, SoundId::Pickup, 0.6),
+            (SoundEvent::SwitchThrown, SoundId::Switch, 0.8),
         ];
         for (event, sound, gain) in cases {
             let cues = one(event);

@@ -1,6 +1,7 @@
 //! Sound effects and the music loop synthesised in code: noise bursts (sizzle, splash,
-//! explosion), chirps (missile launch, ship destroyed), square-wave beeps and arpeggios (overheat
-//! warning, rescue) and a short chiptune loop. A seeded xorshift32 generator makes every sample
+//! explosion), chirps (missile launch, ship destroyed, a switch's clunk), square- and
+//! triangle-wave beeps and arpeggios (overheat warning, rescue, pickups) and a short chiptune
+//! loop. A seeded xorshift32 generator makes every sample
 //! identical from run to run, so there are no binary assets to ship.
 //!
 //! Source: the PixelJunk Shooter talk (GDC 2010) names the events that make sound -- magma meeting
@@ -25,11 +26,15 @@ pub enum SoundId {
     Rescue,
     OverheatWarning,
     ShipDestroyed,
+    /// A gem, suit or checkpoint taken.
+    Pickup,
+    /// A switch thrown.
+    Switch,
     Music,
 }
 
 impl SoundId {
-    pub const ALL: [SoundId; 8] = [
+    pub const ALL: [SoundId; 10] = [
         SoundId::Sizzle,
         SoundId::Splash,
         SoundId::MissileLaunch,
@@ -37,6 +42,8 @@ impl SoundId {
         SoundId::Rescue,
         SoundId::OverheatWarning,
         SoundId::ShipDestroyed,
+        SoundId::Pickup,
+        SoundId::Switch,
         SoundId::Music,
     ];
 
@@ -50,6 +57,8 @@ impl SoundId {
             SoundId::Rescue => 0.5,
             SoundId::OverheatWarning => 0.3,
             SoundId::ShipDestroyed => 1.2,
+            SoundId::Pickup => 0.25,
+            SoundId::Switch => 0.3,
             SoundId::Music => MUSIC_BARS as f32 * 4.0 * 60.0 / MUSIC_BPM,
         }
     }
@@ -166,6 +175,15 @@ fn launch(out: &mut [f32], noise: &mut Noise) {
     }
 }
 
+/// A heavy lever: a falling square chirp with a burst of noise, short.
+fn clunk(out: &mut [f32], noise: &mut Noise) {
+    chirp(out, 320.0, 110.0, square);
+    for (i, s) in out.iter_mut().enumerate() {
+        let t = i as f32 / SAMPLE_RATE as f32;
+        *s = (*s * 0.6 + noise.next() * 0.3) * envelope(t, 0.002, 0.06);
+    }
+}
+
 fn destroyed(out: &mut [f32], noise: &mut Noise) {
     chirp(out, 800.0, 80.0, square);
     for (i, s) in out.iter_mut().enumerate() {
@@ -214,6 +232,8 @@ pub fn samples(id: SoundId) -> Vec<f32> {
         SoundId::Rescue => sequence(&mut out, &[72, 76, 79, 84], 0.125, square, 1.0),
         SoundId::OverheatWarning => sequence(&mut out, &[81, 0, 81], 0.1, square, 1.0),
         SoundId::ShipDestroyed => destroyed(&mut out, &mut noise),
+        SoundId::Pickup => sequence(&mut out, &[84, 91], 0.1, triangle, 1.0),
+        SoundId::Switch => clunk(&mut out, &mut noise),
         SoundId::Music => music(&mut out),
     }
     if id != SoundId::Music {

@@ -8,17 +8,17 @@ use glam::Vec2;
 
 use super::Game;
 use super::enemies::{Enemy, EnemyKind};
-use super::gates::Switch;
+use super::gates::{Switch, SwitchThrown};
 use super::goal::{Exit, Finished, Goal, LevelResult, Outcome, TickEvents};
-use super::items::{Checkpoint, Gem};
+use super::items::{Checkpoint, CheckpointReached, Gem, GemCollected};
 use super::laser::Beam;
 use super::missiles::{Exploded, Launched, Missile};
-use super::pods::{POD_CAPACITY, Pod};
+use super::pods::{POD_CAPACITY, Pod, PodBurst};
 use super::resources::StableId;
 use super::schedule::TickSet;
 use super::ship::Body;
 use super::shots::Shot;
-use super::suits::{SuitKind, SuitPickup, Wearing};
+use super::suits::{SuitKind, SuitPickup, SuitTaken, Wearing};
 use super::survivors::{Survivor, SurvivorState};
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -63,6 +63,10 @@ pub struct TickReport {
     pub missiles_launched: u32,
     pub missiles_exploded: u32,
     pub enemies_destroyed: u32,
+    /// Gems, suits and checkpoints taken.
+    pub pickups: u32,
+    pub switches_thrown: u32,
+    pub pods_burst: u32,
     pub finished: Option<Outcome>,
 }
 
@@ -77,8 +81,12 @@ pub(super) fn report(
     mut events: TickEvents,
     mut finished: MessageReader<Finished>,
     (mut launched, mut exploded): (MessageReader<Launched>, MessageReader<Exploded>),
+    taken: (MessageReader<GemCollected>, MessageReader<SuitTaken>, MessageReader<CheckpointReached>),
+    (mut thrown, mut burst): (MessageReader<SwitchThrown>, MessageReader<PodBurst>),
 ) {
     let n = events.count();
+    let (mut gems, mut suits, mut checkpoints) = taken;
+    let pickups = gems.read().count() + suits.read().count() + checkpoints.read().count();
     *out = TickReport {
         rescued: n.rescued,
         lost: n.lost,
@@ -86,6 +94,9 @@ pub(super) fn report(
         missiles_launched: launched.read().count() as u32,
         missiles_exploded: exploded.read().count() as u32,
         enemies_destroyed: n.enemies_destroyed,
+        pickups: pickups as u32,
+        switches_thrown: thrown.read().count() as u32,
+        pods_burst: burst.read().count() as u32,
         finished: finished.read().last().map(|f| f.outcome),
     };
 }
