@@ -270,6 +270,23 @@ mod tests {
     }
 
     #[test]
+    fn magma_boils_magnetic_liquid_away() {
+        let mut w = world();
+        hex_block(&mut w, mat("magma"), 40.0, 114.0, 10, 3, None);
+        hex_block(&mut w, mat("magnetic_liquid"), 82.0, 114.0, 10, 3, None);
+        let (magnetic, magma) = (count(&w, mat("magnetic_liquid")), count(&w, mat("magma")));
+        let scorch = w.table().reactions().iter().position(|r| r.name == "scorch").unwrap();
+        let mut scorched = 0;
+        for _ in 0..60 {
+            w.step();
+            scorched += w.reaction_counts()[scorch];
+        }
+        assert!(scorched > 0, "through the scorch rule");
+        assert!(count(&w, mat("magnetic_liquid")) < magnetic, "magnetic liquid destroyed");
+        assert_eq!(count(&w, mat("magma")), magma, "the magma stays magma");
+    }
+
+    #[test]
     fn explosives_detonate_on_heat_and_chain() {
         let mut w = world();
         hex_block(&mut w, mat("explosive"), 20.0, 114.0, 30, 1, None);
