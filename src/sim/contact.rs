@@ -419,7 +419,8 @@ impl Contacts {
                         unsafe { pair::<false, SLEEP>(&me, law, k, geo, (&grid.hot.radius, &grid.cold)) };
                     if let Some(hit) = hit {
                         add::<false, TOUCHED, SLEEP>(&mut self.sums[j], &hit, hit.to_me, hit.other_mat);
-                        reaction -= hit.to_me * self.mass[hit.other_mat as usize % MAX_MATERIALS];
+                        // (`other_mat` is the interactor's; the mass is the particle's.)
+                        reaction -= hit.to_me * self.mass[cold.mat as usize % MAX_MATERIALS];
                     }
                 }
             }
