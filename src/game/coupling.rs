@@ -44,7 +44,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule) {
 
 /// The speed the particles gave an entity this tick: its interactors' pushes (in handle order,
 /// so the sum never depends on the thread count) over its mass, at most `MAX_PUSH_SPEED`.
-pub fn pushed(particles: &Particles, interactors: &Interactors, coupled: Coupled) -> Vec2 {
+fn pushed(particles: &Particles, interactors: &Interactors, coupled: Coupled) -> Vec2 {
     let push: Vec2 = interactors.handles.iter().map(|h| particles.0.contacts(*h).push).sum();
     (push / coupled.mass).clamp_length_max(MAX_PUSH_SPEED)
 }

@@ -88,7 +88,10 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
 }
 
 /// The ship entities touching an entity of `kind` this tick: (that entity, the ship).
-fn ship_touches(hits: &mut MessageReader<EntityHit>, kind: EntityKind) -> Vec<(StableId, StableId)> {
+pub(super) fn ship_touches(
+    hits: &mut MessageReader<EntityHit>,
+    kind: EntityKind,
+) -> Vec<(StableId, StableId)> {
     hits.read()
         .filter_map(|h| h.with(kind))
         .filter(|(_, _, other)| *other == EntityKind::Ship)

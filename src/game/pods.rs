@@ -13,6 +13,7 @@ use super::EntityKind;
 use super::coupling::Coupled;
 use super::flight::slide;
 use super::interactors::{EntityHit, Interactors, Ring, Touched, spawn_standing};
+use super::items::ship_touches;
 use super::particles::Particles;
 use super::resources::{StableId, TICK_DT, TickInput};
 use super::schedule::TickSet;
@@ -136,12 +137,7 @@ fn grab_and_drop(
     mut burst: MessageWriter<PodBurst>,
 ) {
     let grabbing = input.0.pressed(button::GRAB);
-    let mut touches: Vec<(StableId, StableId)> = hits
-        .read()
-        .filter_map(|h| h.with(EntityKind::Pod))
-        .filter(|(_, _, other)| *other == EntityKind::Ship)
-        .map(|(pod, ship, _)| (pod, ship))
-        .collect();
+    let mut touches = ship_touches(&mut hits, EntityKind::Pod);
     touches.sort();
     let mut list: Vec<_> = pods.iter_mut().collect();
     list.sort_by_key(|(_, id, ..)| **id);

@@ -10,6 +10,7 @@ use glam::Vec2;
 
 use super::EntityKind;
 use super::interactors::{EntityHit, Interactors, Ring, spawn_standing};
+use super::items::ship_touches;
 use super::particles::{Emitter, Particles};
 use super::resources::{StableId, TICK_DT, TickInput};
 use super::schedule::TickSet;
@@ -121,12 +122,7 @@ pub(super) fn take_suits(
     mut ships: Query<(&StableId, &mut Wearing)>,
     mut taken: MessageWriter<SuitTaken>,
 ) {
-    let mut touches: Vec<(StableId, StableId)> = hits
-        .read()
-        .filter_map(|h| h.with(EntityKind::Suit))
-        .filter(|(_, _, other)| *other == EntityKind::Ship)
-        .map(|(suit, ship, _)| (suit, ship))
-        .collect();
+    let mut touches = ship_touches(&mut hits, EntityKind::Suit);
     touches.sort();
     touches.dedup_by_key(|(suit, _)| *suit);
     for (suit_id, ship_id) in touches {
