@@ -13,12 +13,13 @@ level, out, route = sys.argv[1], sys.argv[2], sys.argv[3]
 route = json.load(open(route)) if os.path.isfile(route) else json.loads(route)
 SEG = 12
 BIN = "target/release/magmaflow"
-steps = []  # (frames, mx, my, grab)
+steps = []  # (frames, mx, my, buttons, aim)
 def script_text():
     parts = []
-    for n, mx, my, g in steps:
-        b = ", buttons: [Grab]" if g else ""
-        parts.append(f"    (frames: {n}, move: ({mx}, {my}){b}),")
+    for n, mx, my, buttons, aim in steps:
+        b = f", buttons: [{', '.join(buttons)}]" if buttons else ""
+        a = f", aim: ({aim[0]}, {aim[1]})" if aim else ""
+        parts.append(f"    (frames: {n}, move: ({mx}, {my}){a}{b}),")
     return "[\n" + "\n".join(parts) + "\n]\n"
 def state():
     open(out, "w").write(script_text())
@@ -31,7 +32,9 @@ def state():
     ship = [e for e in d["entities"] if e["kind"] == "ship"][0]["components"]["Body"]
     return d, ship["pos"], ship["vel"]
 for wp in route:
-    tx, ty, grab, until = wp["x"], wp["y"], wp.get("grab", False), wp.get("until")
+    tx, ty, until = wp["x"], wp["y"], wp.get("until")
+    buttons = (["Grab"] if wp.get("grab") else []) + wp.get("buttons", [])
+    aim = wp.get("aim")
     # The model is flight in air; where water holds the ship back, a segment that gets no
     # closer pushes harder next time.
     boost, last = 1.0, None
@@ -55,6 +58,11 @@ for wp in route:
         sx, sy = (ax + 2.2 * vx) / 900.0, (ay - 120.0 + 2.2 * vy) / 900.0
         m = math.hypot(sx, sy)
         if m > 1: sx, sy = sx / m, sy / m
-        steps.append((SEG, int(round(sx * 127)), int(round(sy * 127)), grab))
+        steps.append((SEG, int(round(sx * 127)), int(round(sy * 127)), buttons, aim))
+    if wp.get("wait"):
+        # Hover: thrust that holds the ship against gravity (the flight model's 120 px/s²).
+        steps.append((wp["wait"], 0, -17, buttons, aim))
+        d, (x, y), _ = state()
+        res = d.get("result") or {}
     print(wp, "reached at frame", sum(s[0] for s in steps), "pos", (round(x), round(y)), "result", res, flush=True)
 open(out, "w").write(script_text())

@@ -115,7 +115,7 @@ enum BenchTarget {
     /// Headless replay of each shipped level: ticks per second, replay size per minute.
     Replay,
     /// Each shipped level played by a pilot that flies and fires: ms per tick, split into the
-    /// particle step and the game's other systems.
+    /// particle step, the field updates and the game's other systems.
     Game,
 }
 

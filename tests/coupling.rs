@@ -1,6 +1,8 @@
-//! Two-way coupling: the ship feels the particles through its interactors. A lake holds it up,
-//! a jet carries it off, water slows it and magma slows it more; each compared with the same
-//! run where the particles are absent or different, so the push is what made the difference.
+//! Two-way coupling: entities feel the particles through their interactors. A lake holds the
+//! ship up, a jet carries it off, water slows it and magma slows it more; a flood carries a
+//! survivor off (still water and a slope do not); a falling current knocks a missile off
+//! course. Each is compared with the same run where the particles are absent or different, so
+//! the push is what made the difference.
 
 mod common;
 
@@ -100,4 +102,60 @@ fn full_thrust_dives_the_ship_to_the_floor_of_a_deep_lake() {
     let y = game.ship().unwrap().pos.y;
     assert!(touching > 0);
     assert!(y > 392.0 - 9.0 - 4.0, "the ship reached the lake's floor: y {y}");
+}
+
+/// Where the box's one survivor stands after `ticks` idle ticks (the ship parked in the far
+/// corner), from `at`, with `walls`, `pools` and `emitters` in the box.
+fn survivor_after(at: (f32, f32), walls: &str, pools: &str, emitters: &str, ticks: u32) -> Vec2 {
+    let entities = format!("{EXIT}, Survivor(pos: ({}, {}))", at.0, at.1);
+    let mut game = common::box_game_with_emitters((215.0, 20.0), walls, &entities, pools, emitters);
+    for _ in 0..ticks {
+        game.step(InputFrame::NEUTRAL);
+    }
+    *game.view().survivors.first().expect("the survivor is still waiting")
+}
+
+#[test]
+fn a_flood_carries_a_survivor_off_but_a_slope_and_still_water_do_not() {
+    let start = Vec2::new(60.0, 184.5);
+    let jet = "(material: \"water\", pos: (20, 180), velocity: (300, 0), rate: 600)";
+    let flooded = survivor_after((start.x, start.y), "", "", jet, 60);
+    assert!(flooded.x > start.x + 20.0, "the flood carried the survivor along the floor: {flooded}");
+    // The lake sloshes as it settles; after that, still water leaves them standing.
+    let settled = survivor_after((start.x, start.y), "", LAKE, "", 120);
+    let lake = survivor_after((start.x, start.y), "", LAKE, "", 600);
+    assert!(settled.distance(start) < 10.0, "the settling lake barely moved them: {start} -> {settled}");
+    assert!(lake.distance(settled) < 1.0, "still water leaves them standing: {settled} -> {lake}");
+    // A slope falling to the right: the survivor lands on it and stands there.
+    let slope = "Solid(points: [(8, 100), (232, 192), (8, 192)])";
+    let on_slope = survivor_after((120.0, 130.0), slope, "", "", 600);
+    assert!((on_slope.x - 120.0).abs() < 2.0, "they keep their footing on the slope: x {}", on_slope.x);
+    assert!(on_slope.y > 136.0, "after landing on it: y {}", on_slope.y);
+}
+
+/// Where a missile fired right from the box's west end explodes, with `emitters` in the box.
+fn missile_burst(emitters: &str) -> Vec2 {
+    let mut game = common::box_game_with_emitters((40.0, 100.0), "", EXIT, "", emitters);
+    let aim = InputFrame { aim_x: 127, move_y: -17, ..InputFrame::NEUTRAL };
+    let fire = InputFrame { buttons: magmaflow::input::button::FIRE, ..aim };
+    for _ in 0..30 {
+        game.step(aim);
+    }
+    game.step(fire);
+    for _ in 0..60 {
+        game.step(aim);
+        if let Some(boom) = game.messages::<magmaflow::game::Exploded>().first() {
+            return boom.at;
+        }
+    }
+    panic!("the missile never exploded");
+}
+
+#[test]
+fn a_falling_current_knocks_a_missile_off_course() {
+    let dry = missile_burst("");
+    let curtain = "(material: \"water\", pos: (130, 12), velocity: (0, 400), rate: 900)";
+    let wet = missile_burst(curtain);
+    assert!(dry.x > 220.0 && wet.x > 220.0, "both reach the far wall: {dry}, {wet}");
+    assert!(wet.y > dry.y + 4.0, "the curtain of water pushed the missile down: {dry} -> {wet}");
 }

@@ -108,7 +108,7 @@ fn each_shipped_level_hashes_as_pinned_at_tick_600() {
     // Re-mint after a deliberate change to the simulation or the game (print the new values
     // with `magmaflow play --headless --ticks 600 --stats-json LEVEL`), and say why in the
     // commit: an unexplained change here is a determinism or behaviour regression.
-    let pinned = [("01_water_cave.ron", "41262658caa01479"), ("02_magma_cave.ron", "9820b377751188d4")];
+    let pinned = [("01_water_cave.ron", "30670f3b1c5008e4"), ("02_magma_cave.ron", "bda3b963ad44d258")];
     for (level, hash) in pinned {
         let mut game = common::shipped_game(level);
         for _ in 0..600 {

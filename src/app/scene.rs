@@ -3,8 +3,8 @@
 //! frame allocates nothing once the particle count has peaked.
 
 use crate::game::{
-    CRAWLER_RADIUS, EnemyKind, Game, LevelResult, Outcome, POD_RADIUS, SHIP_RADIUS, SURVIVOR_RADIUS,
-    SuitKind, TURRET_RADIUS,
+    CRAWLER_RADIUS, EnemyKind, Game, LevelResult, MAGNET_RADIUS, Outcome, POD_RADIUS, SHIP_RADIUS,
+    SURVIVOR_RADIUS, SuitKind, TURRET_RADIUS,
 };
 use crate::render::{
     Camera, FoamEvent, FrameScene, Hud, MaterialLook, ParticleSlices, Phase, Sprite, SpriteKind, WallImage,
@@ -244,6 +244,12 @@ impl SceneBuilder {
             angle: 0.0,
             kind: if *full > 0.0 { SpriteKind::PodFull } else { SpriteKind::Pod },
             radius: POD_RADIUS * 1.4,
+        }));
+        self.sprites.extend(view.magnets.iter().map(|(p, on)| Sprite {
+            pos: p.to_array(),
+            angle: 0.0,
+            kind: if *on { SpriteKind::MagnetOn } else { SpriteKind::MagnetOff },
+            radius: MAGNET_RADIUS * 1.4,
         }));
         self.sprites.extend(view.suits.iter().map(|(p, suit)| Sprite {
             pos: p.to_array(),

@@ -3,7 +3,8 @@
 //! (the momentum the particles were given), changes the entity's velocity in proportion to its
 //! mass. Buoyancy, drag in water, and being carried along by a flood or a blast all come from
 //! that one sum; magma, as heavy as it is viscous, also takes a share of the speed each tick it
-//! touches (as it does from projectiles, more gently).
+//! touches (as it does from projectiles, more gently). The ship, pods, survivors and missiles
+//! are coupled; turrets and crawlers grip the rock, and enemy shots only feel magma (`Media`).
 
 use bevy_ecs::prelude::*;
 use glam::Vec2;

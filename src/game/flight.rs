@@ -1,14 +1,15 @@
-//! Projectile flight, shared by missiles and enemy shots: straight along the velocity in steps
-//! shorter than the projectile's radius, stopping where it first touches a wall (the distance
-//! field), so no speed carries one through a 1-px wall; homing turns the velocity toward a
-//! target a little each tick. What slows and stops projectiles in the particles is `Media`.
+//! Flight on the distance field. Projectiles (missiles, enemy shots) fly straight along the
+//! velocity in steps shorter than their radius, stopping where they first touch a wall, so no
+//! speed carries one through a 1-px wall; homing turns the velocity toward a target a little
+//! each tick. Bodies (the ship, pods, survivors) slide along the walls they meet; loose ones
+//! fall. What slows and stops them in the particles is `Media`.
 
 use bevy_ecs::prelude::*;
 use glam::Vec2;
 
 use super::interactors::Touched;
 use super::resources::{StableId, TICK_DT};
-use super::ship::Body;
+use super::ship::{Body, GRAVITY};
 use crate::field::SignedField;
 use crate::sim::{MaterialId, MaterialTable, Phase};
 
@@ -50,6 +51,14 @@ pub(super) fn slide(field: &SignedField, body: &mut Body, radius: f32) {
             }
         }
     }
+}
+
+/// One tick of a loose body (a pod, a survivor): gravity, `drag` (the fraction of its speed
+/// lost per second), then a slide along the walls.
+pub(super) fn fall(field: &SignedField, body: &mut Body, radius: f32, drag: f32) {
+    body.prev_pos = body.pos;
+    body.vel = (body.vel + Vec2::new(0.0, GRAVITY) * TICK_DT) * (1.0 - drag * TICK_DT);
+    slide(field, body, radius);
 }
 
 /// `vel` turned toward `target` (seen from `pos`) by at most `max_turn` radians, its speed

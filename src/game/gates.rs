@@ -1,6 +1,7 @@
 //! Gates and switches. A switch the ship or a missile touches (through their interactors) is
 //! thrown, once: the gates it names open (their polygons of wall vanish and the field is
-//! recomputed around them) and the vents it names turn on, or off if they were running.
+//! recomputed around them) and the vents and electromagnets it names turn on, or off if they
+//! were running.
 
 use bevy_ecs::message::MessageRegistry;
 use bevy_ecs::prelude::*;
@@ -8,6 +9,7 @@ use glam::Vec2;
 
 use super::EntityKind;
 use super::interactors::{EntityHit, Ring, spawn_standing};
+use super::magnets::Electromagnet;
 use super::particles::{Emitter, Particles};
 use super::resources::{StableId, TickCount};
 use super::schedule::TickSet;
@@ -26,12 +28,13 @@ impl StateComponent for Switch {
     const NAME: &'static str = "Switch";
 }
 
-/// What a switch is wired to, from the level: gates by their index in [`Gates`], vents by id.
-/// State, so a snapshot restores it with the switch.
+/// What a switch is wired to, from the level: gates by their index in [`Gates`], vents and
+/// magnets by id. State, so a snapshot restores it with the switch.
 #[derive(Component, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(super) struct Wiring {
     gates: Vec<usize>,
     vents: Vec<StableId>,
+    magnets: Vec<StableId>,
 }
 
 impl StateComponent for Wiring {
@@ -94,15 +97,16 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
             _ => None,
         })
         .collect();
-    let vents = vent_ids(world, level);
+    let vents = named_ids(world, EntityKind::Vent, level.file.emitters.iter().map(|e| e.name.clone()));
+    let magnets = named_ids(world, EntityKind::Magnet, level.file.entities.iter().filter_map(magnet_name));
     for spec in &level.file.entities {
-        let EntitySpec::Switch { pos, gates: to_open, vents: to_turn } = spec else { continue };
+        let EntitySpec::Switch { pos, gates: to_open, vents: to_turn, magnets: to_flip } = spec else {
+            continue;
+        };
         let wiring = Wiring {
             gates: to_open.iter().filter_map(|n| gates.iter().position(|(g, _)| g == n)).collect(),
-            vents: to_turn
-                .iter()
-                .filter_map(|n| vents.iter().find(|(v, _)| v == n).map(|(_, id)| *id))
-                .collect(),
+            vents: look_up(to_turn, &vents),
+            magnets: look_up(to_flip, &magnets),
         };
         let switch = (Switch { thrown: false }, wiring);
         spawn_standing(world, Vec2::new(pos.0, pos.1), SWITCH_RING, EntityKind::Switch, switch);
@@ -127,22 +131,42 @@ pub(super) fn paint(world: &World, looks: &mut [u8]) {
     }
 }
 
-/// The named vents' ids: the particle feature spawned one vent per level emitter, in order.
-fn vent_ids(world: &mut World, level: &Level) -> Vec<(String, StableId)> {
+/// The named entities of `kind` by id: their features spawned one entity of that kind per
+/// entry of the level's list, in order, so the n-th id is the n-th entry's.
+fn named_ids(
+    world: &mut World,
+    kind: EntityKind,
+    names: impl Iterator<Item = Option<String>>,
+) -> Vec<(String, StableId)> {
     let mut q = world.query::<(&StableId, &EntityKind)>();
-    let mut ids: Vec<StableId> =
-        q.iter(world).filter(|(_, k)| **k == EntityKind::Vent).map(|(id, _)| *id).collect();
+    let mut ids: Vec<StableId> = q.iter(world).filter(|(_, k)| **k == kind).map(|(id, _)| *id).collect();
     ids.sort();
-    level.file.emitters.iter().zip(ids).filter_map(|(e, id)| Some((e.name.clone()?, id))).collect()
+    names.zip(ids).filter_map(|(name, id)| Some((name?, id))).collect()
 }
 
-/// Rules set: a switch the ship or a missile touches is thrown, and its vents turn over from
-/// the next tick on.
+/// A magnet entry's name (`None` for an unnamed magnet; other entries are skipped).
+fn magnet_name(spec: &EntitySpec) -> Option<Option<String>> {
+    match spec {
+        EntitySpec::Magnet { name, .. } => Some(name.clone()),
+        _ => None,
+    }
+}
+
+/// The ids of the `names` in `known` (validation has already refused a name not there).
+fn look_up(names: &[String], known: &[(String, StableId)]) -> Vec<StableId> {
+    names.iter().filter_map(|n| known.iter().find(|(k, _)| k == n).map(|(_, id)| *id)).collect()
+}
+
+type Vents<'w, 's> = Query<'w, 's, (&'static StableId, &'static mut Emitter)>;
+type Magnets<'w, 's> = Query<'w, 's, (&'static StableId, &'static mut Electromagnet)>;
+
+/// Rules set: a switch the ship or a missile touches is thrown; its vents turn over from the
+/// next tick on, its magnets at once.
 fn throw_switches(
     tick: Res<TickCount>,
     mut hits: MessageReader<EntityHit>,
     mut switches: Query<(&StableId, &mut Switch, &Wiring)>,
-    mut vents: Query<(&StableId, &mut Emitter)>,
+    (mut vents, mut magnets): (Vents, Magnets),
     mut thrown: MessageWriter<SwitchThrown>,
 ) {
     let touches: Vec<(StableId, StableId)> = hits
@@ -159,6 +183,9 @@ fn throw_switches(
         thrown.write(SwitchThrown { switch: *id, by });
         for (_, mut vent) in vents.iter_mut().filter(|(v, _)| wiring.vents.contains(v)) {
             turn_over(&mut vent.0, tick.0 + 1);
+        }
+        for (_, mut magnet) in magnets.iter_mut().filter(|(m, _)| wiring.magnets.contains(m)) {
+            magnet.on = !magnet.on;
         }
     }
 }

@@ -12,11 +12,12 @@ use bevy_ecs::prelude::*;
 use glam::Vec2;
 
 use super::EntityKind;
+use super::coupling::Coupled;
 use super::enemies::Enemy;
 use super::flight::{MAGMA_DRAG, Media, fly_straight, steer};
 use super::interactors::{EntityHit, Interactors, Touched};
 use super::particles::Particles;
-use super::resources::{IdAllocator, StableId, TickInput};
+use super::resources::{IdAllocator, StableId, TICK_DT, TickInput};
 use super::rules::ShipHeat;
 use super::schedule::TickSet;
 use super::ship::{Body, MAX_SPEED, SHIP_RADIUS, Ship};
@@ -27,6 +28,11 @@ use crate::input::button;
 
 pub const MISSILE_SPEED: f32 = 600.0;
 pub const MISSILE_RADIUS: f32 = 3.0;
+/// A missile's mass in water particles (it is coupled: a current or a blast knocks it off
+/// course) and its motor's thrust, px/s², which brings it back to `MISSILE_SPEED` after water
+/// has slowed it.
+pub const MISSILE_MASS: f32 = 80.0;
+pub const MISSILE_THRUST: f32 = 1800.0;
 /// Ticks between missiles while fire is held.
 pub const FIRE_INTERVAL: u32 = 12;
 /// Ticks a missile flies before it explodes on its own.
@@ -141,6 +147,7 @@ fn launch(
             Missile { owner: *id, age: 0 },
             Body { pos, prev_pos: pos, vel: body.vel + dir * MISSILE_SPEED },
             ring,
+            Coupled { mass: MISSILE_MASS },
         ));
     }
 }
@@ -167,6 +174,16 @@ pub(super) fn fly(
     }
 }
 
+/// `vel` after a tick of the motor: a missile slower than `MISSILE_SPEED` speeds up along its
+/// heading (one stopped dead stays stopped: it has no heading).
+fn motor(vel: Vec2) -> Vec2 {
+    let speed = vel.length();
+    if speed >= MISSILE_SPEED || speed == 0.0 {
+        return vel;
+    }
+    vel * ((speed + MISSILE_THRUST * TICK_DT).min(MISSILE_SPEED) / speed)
+}
+
 /// The nearest target within `HOMING_RANGE` with no wall between it and `from` (sight
 /// ray-marched on the distance field); the first in id order of equally near ones.
 fn nearest_in_sight(field: &SignedField, from: Vec2, targets: &[(StableId, Vec2)]) -> Option<Vec2> {
@@ -179,7 +196,7 @@ fn nearest_in_sight(field: &SignedField, from: Vec2, targets: &[(StableId, Vec2)
 }
 
 /// Rules set: what each missile touched: a wall (it stopped), a solid particle or another
-/// entity (its interactors), magma (slows it), or its life ran out.
+/// entity (its interactors), magma (slows it), or its life ran out; the motor runs.
 fn hit(
     particles: Res<Particles>,
     media: Res<Media>,
@@ -200,8 +217,11 @@ fn hit(
     let mut list: Vec<_> = missiles.iter_mut().collect();
     list.sort_by_key(|(id, ..)| **id);
     for (id, missile, mut body) in list {
+        // Magma chokes the motor; anywhere else it makes up what water took.
         if media.slowed(&touched, *id) {
             body.vel *= 1.0 - MAGMA_DRAG;
+        } else {
+            body.vel = motor(body.vel);
         }
         let wall = field.push_out(body.pos, MISSILE_RADIUS).is_some();
         let entity = hits.iter().any(|(m, other)| m == id && *other != missile.owner);

@@ -11,6 +11,7 @@ mod hash;
 mod interactors;
 mod items;
 mod laser;
+mod magnets;
 mod missiles;
 mod particles;
 mod pods;
@@ -39,6 +40,7 @@ pub use hash::{StateHasher, canonical_bits};
 pub use interactors::{EntityHit, Heated, Interactors, Touched};
 pub use items::{Checkpoint, CheckpointReached, Gem, GemCollected};
 pub use laser::{Beam, LASER_RANGE, MountedLaser};
+pub use magnets::{ELECTROMAGNET_PULL, ELECTROMAGNET_REACH, Electromagnet, MAGNET_RADIUS};
 pub use missiles::{Exploded, Launched, Launcher, MISSILE_SPEED, Missile};
 pub use particles::{Emitter, Particles};
 pub use pods::{POD_CAPACITY, POD_RADIUS, Pod, PodBurst};
@@ -93,6 +95,8 @@ pub enum EntityKind {
     Suit,
     /// A pod for the claw to carry.
     Pod,
+    /// An electromagnet the level mounts.
+    Magnet,
 }
 
 impl StateComponent for EntityKind {
@@ -136,6 +140,7 @@ impl Game {
         items::install(&mut world, &mut schedule, level);
         suits::install(&mut world, &mut schedule, level);
         pods::install(&mut world, &mut schedule, level);
+        magnets::install(&mut world, &mut schedule, level);
         gates::install(&mut world, &mut schedule, level);
         soft_rock::install(&mut world, &mut schedule, level);
         goal::install(&mut world, &mut schedule, level);

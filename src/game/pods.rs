@@ -11,13 +11,13 @@ use glam::Vec2;
 
 use super::EntityKind;
 use super::coupling::Coupled;
-use super::flight::slide;
+use super::flight::fall;
 use super::interactors::{EntityHit, Interactors, Ring, Touched, spawn_standing};
 use super::items::ship_touches;
 use super::particles::Particles;
-use super::resources::{StableId, TICK_DT, TickInput};
+use super::resources::{StableId, TickInput};
 use super::schedule::TickSet;
-use super::ship::{Body, GRAVITY, SHIP_RADIUS, Ship};
+use super::ship::{Body, SHIP_RADIUS, Ship};
 use super::state::{StateComponent, StateRegistry};
 use crate::input::button;
 use crate::level::{EntitySpec, Level};
@@ -103,7 +103,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
 type ShipsNotPods = (With<Ship>, Without<Pod>);
 
 /// Prepare set: a carried pod hangs under its ship; a loose one falls and slides on walls.
-fn pod_motion(
+pub(super) fn pod_motion(
     particles: Res<Particles>,
     ships: Query<(&StableId, &Body), ShipsNotPods>,
     mut pods: Query<(&Pod, &mut Body)>,
@@ -120,9 +120,7 @@ fn pod_motion(
             *body = Body { pos: at, prev_pos: body.pos, vel: ship.vel };
             continue;
         }
-        body.prev_pos = body.pos;
-        body.vel = (body.vel + Vec2::new(0.0, GRAVITY) * TICK_DT) * (1.0 - POD_DRAG * TICK_DT);
-        slide(field, &mut body, POD_RADIUS);
+        fall(field, &mut body, POD_RADIUS, POD_DRAG);
     }
 }
 

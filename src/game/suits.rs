@@ -76,7 +76,7 @@ pub struct SuitTaken {
 
 /// The materials the suits involve, by id (absent from a table without them).
 #[derive(Resource, Clone, Copy, Debug)]
-struct SuitMaterials {
+pub(super) struct SuitMaterials {
     magma: Option<MaterialId>,
     water: Option<MaterialId>,
     magnetic: Option<MaterialId>,
@@ -174,7 +174,7 @@ fn spray(
 
 /// Prepare set: every ship pulls the magnetic liquid near it (the talk: it rushes toward the
 /// ship); one in the magnetic suit pushes it away as hard. Ships in stable-id order.
-fn magnetism(
+pub(super) fn magnetism(
     materials: Res<SuitMaterials>,
     mut particles: ResMut<Particles>,
     ships: Query<(&StableId, &Body, &Wearing)>,

@@ -1,7 +1,8 @@
 //! Survivors (the talk's "Shooter overview": a cave-rescue shooter): they stand where the level
-//! puts them until the ship's claw takes them (the grab button held while the ship's
-//! interactors touch theirs), or magma, toxic gas, fire, a missile or an enemy's shot reaches their
-//! own interactors.
+//! puts them (on the floor below, if it puts them in the air) until the ship's claw takes them
+//! (the grab button held while the ship's interactors touch theirs), or magma, toxic gas, fire,
+//! a missile or an enemy's shot reaches their own interactors. They are coupled: a flood or a
+//! blast carries them off; a slope, still water or a trickle does not.
 //! Every rescue and loss is a message, and both come from interactor contacts only.
 
 use bevy_ecs::message::MessageRegistry;
@@ -9,10 +10,13 @@ use bevy_ecs::prelude::*;
 use glam::Vec2;
 
 use super::EntityKind;
+use super::coupling::Coupled;
+use super::flight::{fall, slide};
 use super::interactors::{EntityHit, Interactors, Ring, Touched, spawn_standing};
 use super::particles::Particles;
-use super::resources::{StableId, TickInput};
+use super::resources::{StableId, TICK_DT, TickInput};
 use super::schedule::TickSet;
+use super::ship::Body;
 use super::state::{StateComponent, StateRegistry};
 use crate::input::button;
 use crate::level::{EntitySpec, Level};
@@ -21,6 +25,16 @@ use crate::sim::MaterialId;
 /// A survivor's body: a ring of interactors this wide around its centre.
 pub const SURVIVOR_RADIUS: f32 = 5.0;
 const SURVIVOR_RING: Ring = Ring { radius: SURVIVOR_RADIUS, count: 6, each: 2.5 };
+/// How far a survivor's centre stands off the floor: its ring and the ring's particles.
+const STANDING: f32 = SURVIVOR_RADIUS + 2.5;
+/// A survivor's mass in water particles: half the ship's.
+const SURVIVOR_MASS: f32 = 100.0;
+/// Fraction of a falling survivor's speed lost per second to the air.
+const SURVIVOR_DRAG: f32 = 0.5;
+/// The deceleration (px/s²) friction gives a survivor on the ground: still water and the
+/// stream of a spring push them at up to about 500 px/s² and do not move them; a jet or a
+/// flood (800 and more) does, and so does a blast.
+const GRIP: f32 = 540.0;
 /// What kills a survivor on touch.
 const LETHAL: [&str; 3] = ["magma", "toxic_gas", "fire"];
 
@@ -80,10 +94,33 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
     world.insert_resource(Lethal(lethal));
     for spec in &level.file.entities {
         let EntitySpec::Survivor { pos } = spec else { continue };
-        let survivor = Survivor { state: SurvivorState::Waiting };
+        let survivor = (Survivor { state: SurvivorState::Waiting }, Coupled { mass: SURVIVOR_MASS });
         spawn_standing(world, Vec2::new(pos.0, pos.1), SURVIVOR_RING, EntityKind::Survivor, survivor);
     }
-    schedule.add_systems(rescue_and_loss.in_set(TickSet::Rules).after(super::rules::overheat));
+    schedule.add_systems((
+        stand
+            .in_set(TickSet::Prepare)
+            .after(super::pods::pod_motion)
+            .before(super::interactors::follow_entities),
+        rescue_and_loss.in_set(TickSet::Rules).after(super::rules::overheat),
+    ));
+}
+
+/// Prepare set: a waiting survivor in the air falls; one on the ground stands upright (gravity
+/// does not slide them down a slope) and friction takes `GRIP` px/s² off what the particles
+/// push into them, so only a push harder than that (a flood, a blast) moves them.
+fn stand(particles: Res<Particles>, mut survivors: Query<(&Survivor, &mut Body)>) {
+    let field = particles.0.field();
+    for (_, mut body) in survivors.iter_mut().filter(|(s, _)| s.state == SurvivorState::Waiting) {
+        if field.push_out(body.pos, STANDING + 1.0).is_none() {
+            fall(field, &mut body, STANDING, SURVIVOR_DRAG);
+            continue;
+        }
+        body.prev_pos = body.pos;
+        let speed = body.vel.length();
+        body.vel = body.vel.normalize_or_zero() * (speed - GRIP * TICK_DT).max(0.0);
+        slide(field, &mut body, STANDING);
+    }
 }
 
 /// Rules set: a waiting survivor touched by a grabbing ship is rescued; one touched by a lethal

@@ -1,6 +1,6 @@
 //! A plain view of the game for rendering, sound and the HUD: where the waiting survivors, the
-//! exits, the missiles, the gems, the checkpoints, the switches, the enemies and their shots
-//! are, the level's result so far, and what
+//! exits, the missiles, the gems, the checkpoints, the switches, the enemies and their shots,
+//! the suits, pods and magnets are, the level's result so far, and what
 //! happened this tick. Read once a tick; never the game's internals.
 
 use bevy_ecs::prelude::*;
@@ -12,6 +12,7 @@ use super::gates::{Switch, SwitchThrown};
 use super::goal::{Exit, Finished, Goal, LevelResult, Outcome, TickEvents};
 use super::items::{Checkpoint, CheckpointReached, Gem, GemCollected};
 use super::laser::Beam;
+use super::magnets::Electromagnet;
 use super::missiles::{Exploded, Launched, Missile};
 use super::pods::{POD_CAPACITY, Pod, PodBurst};
 use super::resources::StableId;
@@ -47,6 +48,8 @@ pub struct GameView {
     pub suit: Option<SuitKind>,
     /// Pods: position and how full (0..=1).
     pub pods: Vec<(Vec2, f32)>,
+    /// Electromagnets and whether each is on.
+    pub magnets: Vec<(Vec2, bool)>,
     /// `None` on a sandbox level (format 1).
     pub result: Option<LevelResult>,
     /// What happened this tick (for sound).
@@ -143,6 +146,8 @@ impl Game {
         let mut q = world.query::<(&StableId, &Pod, &Body)>();
         let full = |p: &Pod| p.amount as f32 / POD_CAPACITY as f32;
         let pods = by_id(q.iter(world).map(|(id, p, b)| (id, (b.pos, full(p)))));
+        let mut q = world.query::<(&StableId, &Electromagnet, &Body)>();
+        let magnets = by_id(q.iter(world).map(|(id, m, b)| (id, (b.pos, m.on))));
         let mut q = world.query::<&Goal>();
         let result = q.iter(world).next().map(|g| LevelResult::of(g, tick));
         GameView {
@@ -158,6 +163,7 @@ impl Game {
             suits,
             suit,
             pods,
+            magnets,
             result,
             report: *world.resource::<TickReport>(),
         }

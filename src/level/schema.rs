@@ -19,7 +19,8 @@
 //!                 name: Some("spring"), start_tick: 4294967295)],         // off until switched
 //!     entities: [Survivor(pos: (900, 480)), Gem(pos: (640, 300)), Checkpoint(pos: (700, 200)),
 //!                Turret(pos: (600, 200)), Crawler(pos: (400, 660)),
-//!                Switch(pos: (300, 200), gates: ["east"], vents: ["spring"]),
+//!                Switch(pos: (300, 200), gates: ["east"], vents: ["spring"], magnets: ["coil"]),
+//!                Magnet(pos: (560, 640), name: Some("coil"), on: false),
 //!                Laser(pos: (500, 100), aim: (0, 1)),
 //!                Exit(pos: (100, 120))],                             // format 2
 //! )
@@ -79,13 +80,24 @@ pub enum EntitySpec {
     /// unit length) until rock stops the beam.
     Laser { pos: (f32, f32), aim: (f32, f32) },
     /// Thrown once by the ship or a missile touching it: opens the gates it names and turns
-    /// the vents it names on (or off, if they were running).
+    /// the vents and magnets it names on (or off, if they were running).
     Switch {
         pos: (f32, f32),
         #[serde(default)]
         gates: Vec<String>,
         #[serde(default)]
         vents: Vec<String>,
+        #[serde(default)]
+        magnets: Vec<String>,
+    },
+    /// An electromagnet: while on, it pulls the magnetic liquid within 160 px to itself.
+    /// `name` lets a switch turn it over; `on: false` keeps it off until then.
+    Magnet {
+        pos: (f32, f32),
+        #[serde(default)]
+        name: Option<String>,
+        #[serde(default = "switched_on")]
+        on: bool,
     },
     /// A suit for the ship to put on by touching it: `suit: Magma`, `Water`, `Inverter` or
     /// `Magnetic`.
@@ -93,6 +105,10 @@ pub enum EntitySpec {
     /// A pod for the claw to carry: it soaks up the water or magma it touches and bursts where
     /// it is dropped.
     Pod { pos: (f32, f32) },
+}
+
+fn switched_on() -> bool {
+    true
 }
 
 /// What a suit does to the ship that wears it.
@@ -120,6 +136,7 @@ impl EntitySpec {
             | EntitySpec::Switch { pos, .. }
             | EntitySpec::Suit { pos, .. }
             | EntitySpec::Pod { pos }
+            | EntitySpec::Magnet { pos, .. }
             | EntitySpec::Laser { pos, .. } => *pos,
         }
     }

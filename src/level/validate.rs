@@ -97,7 +97,7 @@ fn check_entities(level: &LevelFile, map: (f32, f32), problems: &mut Problems) {
     check_switches(level, problems);
 }
 
-/// Gate and vent names are unique, and every name a switch lists is a gate or a vent.
+/// Gate, vent and magnet names are unique, and every name a switch lists is one of them.
 fn check_switches(level: &LevelFile, problems: &mut Problems) {
     let gates: Vec<(String, &str)> = level
         .walls
@@ -114,12 +114,25 @@ fn check_switches(level: &LevelFile, problems: &mut Problems) {
         .enumerate()
         .filter_map(|(i, e)| Some((format!("emitters[{i}].name"), e.name.as_deref()?)))
         .collect();
+    let magnets: Vec<(String, &str)> = level
+        .entities
+        .iter()
+        .enumerate()
+        .filter_map(|(i, e)| match e {
+            EntitySpec::Magnet { name: Some(name), .. } => {
+                Some((format!("entities[{i}].name"), name.as_str()))
+            }
+            _ => None,
+        })
+        .collect();
     check_unique("gate", &gates, problems);
     check_unique("vent", &vents, problems);
+    check_unique("magnet", &magnets, problems);
     for (i, e) in level.entities.iter().enumerate() {
-        let EntitySpec::Switch { gates: to_open, vents: to_turn, .. } = e else { continue };
+        let EntitySpec::Switch { gates: to_open, vents: to_turn, magnets: to_flip, .. } = e else { continue };
         check_named(&format!("entities[{i}].gates"), "gate", to_open, &gates, problems);
         check_named(&format!("entities[{i}].vents"), "vent", to_turn, &vents, problems);
+        check_named(&format!("entities[{i}].magnets"), "magnet", to_flip, &magnets, problems);
     }
 }
 
@@ -135,10 +148,12 @@ fn check_named(path: &str, what: &str, names: &[String], known: &[(String, &str)
     for (i, name) in names.iter().enumerate() {
         if !known.iter().any(|(_, k)| k == name) {
             let list: Vec<&str> = known.iter().map(|(_, k)| *k).collect();
-            problems.push(
-                &format!("{path}[{i}]"),
-                format!("no {what} is named {name:?} (named: {})", list.join(", ")),
-            );
+            let named = if list.is_empty() {
+                "none is named".to_string()
+            } else {
+                format!("named: {}", list.join(", "))
+            };
+            problems.push(&format!("{path}[{i}]"), format!("no {what} is named {name:?} ({named})"));
         }
     }
 }

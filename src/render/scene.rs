@@ -127,6 +127,9 @@ pub enum SpriteKind {
     /// A pod the claw carries, empty and holding what it soaked up.
     Pod = 18,
     PodFull = 19,
+    /// An electromagnet, on (glowing) and off.
+    MagnetOn = 20,
+    MagnetOff = 21,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

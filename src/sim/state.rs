@@ -237,8 +237,10 @@ impl ParticleWorld {
             )));
         }
         if !Arc::ptr_eq(&state.walls, &self.state.walls) && state.walls != self.state.walls {
+            let start = std::time::Instant::now();
             self.field = SignedField::exact(&state.walls);
             self.tiles = Tiles::new(&self.field);
+            self.field_time += start.elapsed();
         }
         state.particles.reserve_to_capacity();
         self.state = state;

@@ -47,6 +47,7 @@ impl ParticleWorld {
 
     fn run_tick(&mut self, tick_dt: f32) {
         self.times.clear();
+        self.field_time = std::time::Duration::ZERO;
         self.begin_tick();
         let substeps = self.config.substeps.max(1);
         let dt = tick_dt / substeps as f32;

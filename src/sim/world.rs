@@ -67,6 +67,8 @@ pub struct ParticleWorld {
     pub(crate) react: React,
     pub(crate) react_out: ReactOutput,
     pub(crate) times: StageTimes,
+    /// Time spent recomputing the field where walls changed, since the last step began.
+    pub(crate) field_time: std::time::Duration,
 }
 
 /// The fixed flow-uv of the n-th spawned particle: the first SplitMix64 output seeded with n
@@ -113,6 +115,7 @@ impl ParticleWorld {
             react: React::default(),
             react_out: ReactOutput::default(),
             times: StageTimes::default(),
+            field_time: std::time::Duration::ZERO,
         }
     }
 
@@ -341,9 +344,11 @@ impl ParticleWorld {
         if melted.pixels == 0 {
             return melted;
         }
+        let start = std::time::Instant::now();
         self.field.update_window(&self.state.walls, rect);
         let (w, h) = (self.state.walls.width(), self.state.walls.height());
         self.tiles.update(&self.field, rect.grow_clipped(self.field.max_dist(), w, h));
+        self.field_time += start.elapsed();
         self.wake_all();
         melted
     }
@@ -427,6 +432,13 @@ impl ParticleWorld {
     }
     pub fn stage_times(&self) -> &StageTimes {
         &self.times
+    }
+
+    /// Time spent since the last step began recomputing the field where walls changed (soft
+    /// rock broken, a gate opened, rock melted): the tick's field updates, measured apart from
+    /// the step.
+    pub fn field_update_time(&self) -> std::time::Duration {
+        self.field_time
     }
 
     // Read-only views for rendering and audio (slot order; stable within a tick).

@@ -168,6 +168,19 @@ fn fs_main(v: VOut) -> @location(0) vec4<f32> {
                 acc = over(acc, vec3<f32>(0.35, 0.75, 1.0), coverage(max(inner, -p.y)));
             }
         }
+        case 20u, 21u: {
+            // Electromagnet: an iron core wound in copper, in a violet halo while on (20).
+            let on = v.kind == 20u;
+            let core = sd_box(p, vec2<f32>(0.35, 0.8), 0.08);
+            let coil = sd_box(p, vec2<f32>(0.7, 0.5), 0.12);
+            let bands = abs(fract(p.y * 3.0) - 0.5) - 0.2;
+            if (on) {
+                acc = over(acc, vec3<f32>(0.7, 0.35, 0.95), smoothstep(0.9, 0.0, coil) * 0.45);
+            }
+            acc = over(acc, vec3<f32>(0.5, 0.52, 0.58), coverage(core));
+            acc = over(acc, select(vec3<f32>(0.55, 0.35, 0.2), vec3<f32>(0.95, 0.6, 0.3), on),
+                coverage(max(coil, bands)));
+        }
         case 10u: {
             // Enemy shot: a hot pink-orange ball with a glow.
             let ball = sd_circle(p, 0.45);
