@@ -267,6 +267,36 @@ fn a_ship_lost_after_a_checkpoint_restarts_at_the_checkpoint() {
     );
 }
 
+/// The ship hovers in the magma beside a block of soft rock, firing into it from tick `from`
+/// on until it is lost; whether a missile burst in the tick it was lost, and the wall pixels
+/// at the start and right after the loss.
+fn lost_while_blasting(from: u32) -> (bool, usize, usize) {
+    let soft = "Soft(points: [(72, 40), (232, 40), (232, 192), (72, 192)])";
+    let magma = "(material: \"magma\", shape: Rect(min: (10, 130), max: (70, 190)), spacing: 4.0)";
+    let mut game = common::box_game((58.0, 150.0), soft, "Exit(pos: (30, 30))", magma);
+    let walls = game.walls().wall_count();
+    for t in 0..1200 {
+        let fire = if t >= from { button::FIRE } else { 0 };
+        game.step(InputFrame { aim_x: 127, move_y: 40, buttons: fire, ..InputFrame::NEUTRAL });
+        if !game.messages::<ShipDestroyed>().is_empty() {
+            let burst = !game.messages::<magmaflow::game::Exploded>().is_empty();
+            return (burst, walls, game.walls().wall_count());
+        }
+    }
+    panic!("held in the magma the ship should be lost");
+}
+
+#[test]
+fn rock_a_blast_breaks_in_the_tick_the_ship_is_lost_stays_whole_in_the_scene_put_back() {
+    // Missiles go every 12 ticks, and take longer to burst as their tunnel deepens: some
+    // starting tick puts a burst in the very tick the ship is lost.
+    let (_, walls, after) = (0..48)
+        .map(lost_while_blasting)
+        .find(|(burst, ..)| *burst)
+        .expect("some starting tick has a missile burst as the ship is lost");
+    assert_eq!(after, walls, "the scene put back is the first tick's, its soft rock whole");
+}
+
 #[test]
 fn a_lost_ship_restarts_the_scene_as_the_checkpoint_left_it_with_its_score() {
     // Checkpoint, then a gem and a survivor taken after it, then the ship dies in the magma.

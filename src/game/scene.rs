@@ -41,11 +41,12 @@ impl SceneSave {
 /// Scenes run on format-2 levels (a sandbox has no goal and keeps its one scene going).
 pub fn install(world: &mut World, schedule: &mut Schedule) {
     world.insert_resource(SceneSave::default());
-    schedule.add_systems(scenes.after(TickSet::Rules).before(TickSet::Field));
+    schedule.add_systems(scenes.after(TickSet::Field));
 }
 
-/// After the rules: a ship lost this tick restarts the saved scene; otherwise the first tick
-/// and a checkpoint reached save it.
+/// Last in the tick, after the field updates (so rock a blast breaks in the tick a ship is
+/// lost is broken in the scene left behind, not in the one put back): a ship lost this tick
+/// restarts the saved scene; otherwise the first tick and a checkpoint reached save it.
 fn scenes(world: &mut World) {
     let lost = world.resource::<Messages<ShipDestroyed>>().iter_current_update_messages().count() > 0;
     let reached = world.resource::<Messages<CheckpointReached>>().iter_current_update_messages().count() > 0;
