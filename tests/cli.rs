@@ -29,8 +29,9 @@ const GOOD: &str = "(\n    version: 1,\n    name: \"t\",\n    size: (64, 64),\n 
 
 #[test]
 fn shipped_levels_pass_check_level() {
-    for level in ["levels/01_water_cave.ron", "levels/02_magma_cave.ron"] {
-        let out = magmaflow(&["check-level", level]);
+    for name in common::shipped_level_names() {
+        let level = format!("levels/{name}");
+        let out = magmaflow(&["check-level", &level]);
         assert!(out.status.success(), "{level}: {}", stderr(&out));
         assert!(String::from_utf8_lossy(&out.stdout).contains("ok"));
     }

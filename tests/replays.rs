@@ -108,13 +108,32 @@ fn each_shipped_level_hashes_as_pinned_at_tick_600() {
     // Re-mint after a deliberate change to the simulation or the game (print the new values
     // with `magmaflow play --headless --ticks 600 --stats-json LEVEL`), and say why in the
     // commit: an unexplained change here is a determinism or behaviour regression.
-    let pinned = [("01_water_cave.ron", "30670f3b1c5008e4"), ("02_magma_cave.ron", "bda3b963ad44d258")];
+    let pinned = [
+        ("01_water_cave.ron", "30670f3b1c5008e4"),
+        ("02_magma_cave.ron", "bda3b963ad44d258"),
+        ("03_ice_cave.ron", "82a5e5340bcba17e"),
+        ("04_magnetic_cave.ron", "d75ddda1481037b7"),
+    ];
+    let names: Vec<&str> = pinned.iter().map(|(n, _)| *n).collect();
+    assert_eq!(names, common::shipped_level_names(), "every shipped level is pinned");
     for (level, hash) in pinned {
         let mut game = common::shipped_game(level);
         for _ in 0..600 {
             game.step(InputFrame::NEUTRAL);
         }
         assert_eq!(format!("{:016x}", game.state_hash()), hash, "{level} at tick 600");
+    }
+}
+
+#[test]
+fn every_shipped_level_has_a_case_that_rescues_everyone() {
+    for name in common::shipped_level_names() {
+        let case = format!("tests/replays/{}_rescue_everyone.expect.ron", &name[..2]);
+        let text =
+            std::fs::read_to_string(common::repo_path(&case)).unwrap_or_else(|_| panic!("{case} for {name}"));
+        for check in ["\"result.outcome\", equals: \"Completed\"", "\"result.lost\", equals: \"0\""] {
+            assert!(text.contains(check), "{case} checks {check}");
+        }
     }
 }
 

@@ -25,6 +25,17 @@ pub fn shipped_level(name: &str) -> Level {
     }
 }
 
+/// The shipped levels' file names (`levels/*.ron`), sorted.
+pub fn shipped_level_names() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(repo_path("levels"))
+        .expect("levels/ exists")
+        .map(|e| e.expect("a readable entry").file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".ron"))
+        .collect();
+    names.sort();
+    names
+}
+
 /// A game on a shipped level with the shipped materials.
 pub fn shipped_game(name: &str) -> Game {
     Game::new(&shipped_level(name), materials())
