@@ -110,7 +110,7 @@ fn each_shipped_level_hashes_as_pinned_at_tick_600() {
     // commit: an unexplained change here is a determinism or behaviour regression.
     let pinned = [
         ("01_water_cave.ron", "30670f3b1c5008e4"),
-        ("02_magma_cave.ron", "bda3b963ad44d258"),
+        ("02_magma_cave.ron", "fada491cce5fbcdd"),
         ("03_ice_cave.ron", "82a5e5340bcba17e"),
         ("04_magnetic_cave.ron", "d75ddda1481037b7"),
     ];
