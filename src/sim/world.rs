@@ -535,6 +535,9 @@ mod tests {
             assert_eq!(w.walls().is_wall(x, y), !checker(x, y), "pixel ({x}, {y})");
         }
         assert!(*w.field() == SignedField::exact(w.walls()), "the windowed update matches a full recompute");
+        assert!(w.field_update_time() > std::time::Duration::ZERO, "the recompute was timed");
+        w.step();
+        assert_eq!(w.field_update_time(), std::time::Duration::ZERO, "a step starts the count again");
     }
 
     #[test]
@@ -544,5 +547,6 @@ mod tests {
         let melted = w.melt_walls_where(Rect::new(0, 0, 96, 64), None, |x, _| x < 30);
         assert_eq!(melted, Melted::default());
         assert_eq!(w.state_hash(), before);
+        assert_eq!(w.field_update_time(), std::time::Duration::ZERO, "no recompute, nothing timed");
     }
 }
