@@ -1,7 +1,9 @@
-//! Electromagnets (the talk: magnetic liquid "gathers at switchable electromagnets"): fixed in
-//! the cave, each one that is on pulls the magnetic liquid within its reach toward it, harder
-//! the closer, so the liquid collects round it and stays there. A switch wired to a magnet turns
-//! it over (`gates.rs`). Their interactor ring keeps the liquid off the coil itself.
+//! Magnetism. Magnetic liquid "rushes toward the ship" and "gathers at switchable
+//! electromagnets" (the talk): every ship pulls what is within its reach (the magnetic suit
+//! pushes it away instead), and each electromagnet that is on, fixed in the cave, pulls it to
+//! itself, harder the closer, so the liquid collects round the coil and stays there. A switch
+//! wired to a magnet turns it over (`gates.rs`); the magnet's interactor ring keeps the liquid
+//! off the coil itself.
 
 use bevy_ecs::prelude::*;
 use glam::Vec2;
@@ -13,14 +15,18 @@ use super::resources::{StableId, TICK_DT};
 use super::schedule::TickSet;
 use super::ship::Body;
 use super::state::{StateComponent, StateRegistry};
+use super::suits::{SuitKind, Wearing};
 use crate::level::{EntitySpec, Level};
 use crate::sim::MaterialId;
 
 /// A magnet's coil: a ring of interactors this wide around its centre.
 pub const MAGNET_RADIUS: f32 = 7.0;
 const MAGNET_RING: Ring = Ring { radius: MAGNET_RADIUS, count: 8, each: 2.5 };
-/// A magnet's pull on magnetic liquid: reach (px) and acceleration at the coil (px/s²), falling
-/// linearly to nothing at the reach. Stronger and wider than the ship's, so liquid a magnet
+/// The ship's pull on magnetic liquid: reach (px) and acceleration at the ship (px/s²),
+/// falling linearly to nothing at the reach; the magnetic suit pushes as hard.
+pub const MAGNET_REACH: f32 = 120.0;
+pub const MAGNET_PULL: f32 = 900.0;
+/// An electromagnet's pull, likewise: stronger and wider than the ship's, so liquid a magnet
 /// holds is not simply flown away with.
 pub const ELECTROMAGNET_REACH: f32 = 160.0;
 pub const ELECTROMAGNET_PULL: f32 = 1400.0;
@@ -49,26 +55,37 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
         spawn_standing(world, at, MAGNET_RING, EntityKind::Magnet, Electromagnet { on: *on });
     }
     schedule.add_systems(
-        attract
+        magnetism
             .in_set(TickSet::Prepare)
-            .after(super::suits::magnetism)
+            .after(super::interactors::follow_entities)
             .before(super::particles::run_emitters),
     );
 }
 
-/// Prepare set: every magnet that is on pulls the magnetic liquid near it, in stable-id order.
-fn attract(
+/// Prepare set: the ships and the magnets that are on, in stable-id order, push or pull the
+/// magnetic liquid near them, in one pass over the particles.
+fn magnetism(
     magnetic: Res<Magnetic>,
     mut particles: ResMut<Particles>,
+    ships: Query<(&StableId, &Body, &Wearing)>,
     magnets: Query<(&StableId, &Electromagnet, &Body)>,
 ) {
     let Some(magnetic) = magnetic.0 else { return };
-    let mut list: Vec<_> = magnets.iter().filter(|(_, m, _)| m.on).collect();
-    if list.is_empty() || particles.0.count_by_material()[magnetic.index()] == 0 {
+    if particles.0.count_by_material()[magnetic.index()] == 0 {
         return;
     }
-    list.sort_by_key(|(id, ..)| **id);
-    for (_, _, body) in list {
-        particles.0.push_material(magnetic, body.pos, ELECTROMAGNET_REACH, -ELECTROMAGNET_PULL * TICK_DT);
-    }
+    let ship_pull = |w: &Wearing| if w.suit == Some(SuitKind::Magnetic) { MAGNET_PULL } else { -MAGNET_PULL };
+    let mut sources: Vec<(StableId, (Vec2, f32, f32))> = ships
+        .iter()
+        .map(|(id, body, wearing)| (*id, (body.pos, MAGNET_REACH, ship_pull(wearing) * TICK_DT)))
+        .chain(
+            magnets
+                .iter()
+                .filter(|(_, m, _)| m.on)
+                .map(|(id, _, body)| (*id, (body.pos, ELECTROMAGNET_REACH, -ELECTROMAGNET_PULL * TICK_DT))),
+        )
+        .collect();
+    sources.sort_by_key(|(id, _)| *id);
+    let pushes: Vec<(Vec2, f32, f32)> = sources.into_iter().map(|(_, push)| push).collect();
+    particles.0.push_material(magnetic, &pushes);
 }

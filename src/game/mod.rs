@@ -40,7 +40,9 @@ pub use hash::{StateHasher, canonical_bits};
 pub use interactors::{EntityHit, Heated, Interactors, Touched};
 pub use items::{Checkpoint, CheckpointReached, Gem, GemCollected};
 pub use laser::{Beam, LASER_RANGE, MountedLaser};
-pub use magnets::{ELECTROMAGNET_PULL, ELECTROMAGNET_REACH, Electromagnet, MAGNET_RADIUS};
+pub use magnets::{
+    ELECTROMAGNET_PULL, ELECTROMAGNET_REACH, Electromagnet, MAGNET_PULL, MAGNET_RADIUS, MAGNET_REACH,
+};
 pub use missiles::{Exploded, Launched, Launcher, MISSILE_SPEED, Missile};
 pub use particles::{Emitter, Particles};
 pub use pods::{POD_CAPACITY, POD_RADIUS, Pod, PodBurst};
@@ -54,7 +56,7 @@ pub use soft_rock::{BREAK_RADIUS, RockBroken};
 pub use spin::{SPIN_TICKS, Spin};
 pub use state::{ColumnSnapshot, GameState, StateComponent, StateDiff, StateRegistry};
 pub use stats::{EntityStats, MaterialStats, ParticleStats, Stats};
-pub use suits::{COLD_GAIN, MAGNET_PULL, MAGNET_REACH, SPRAY_RATE, SuitKind, SuitPickup, SuitTaken, Wearing};
+pub use suits::{COLD_GAIN, SPRAY_RATE, SuitKind, SuitPickup, SuitTaken, Wearing};
 pub use survivors::{Cause, Lost, Rescued, SURVIVOR_RADIUS, Survivor, SurvivorState};
 pub use view::{GameView, TickReport};
 

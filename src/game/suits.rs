@@ -1,8 +1,8 @@
 //! Suits: pickups that change what the ship does. The magma and water suits make fire spray
 //! their fluid from the nose (an emitter the ship carries) instead of launching missiles; the
 //! inverter makes the gauge measure cold, so magma cools the ship and ice is deadly; the
-//! magnetic suit turns the ship's pull on magnetic liquid into a push. The ship wears one suit
-//! at a time, the last it touched.
+//! magnetic suit turns the ship's pull on magnetic liquid into a push (`magnets.rs`). The ship
+//! wears one suit at a time, the last it touched.
 
 use bevy_ecs::message::MessageRegistry;
 use bevy_ecs::prelude::*;
@@ -12,7 +12,7 @@ use super::EntityKind;
 use super::interactors::{EntityHit, Interactors, Ring, spawn_standing};
 use super::items::ship_touches;
 use super::particles::{Emitter, Particles};
-use super::resources::{StableId, TICK_DT, TickInput};
+use super::resources::{StableId, TickInput};
 use super::schedule::TickSet;
 use super::ship::{Body, SHIP_RADIUS, Ship};
 use super::state::{StateComponent, StateRegistry};
@@ -31,10 +31,6 @@ const SPRAY_OFFSET: f32 = SHIP_RADIUS + 8.0;
 /// How much harder cold counts on the inverter's gauge than heat on the plain one: ice 30°
 /// under the hull fills it about as fast as magma 1,180° over it heats a plain ship.
 pub const COLD_GAIN: f32 = 40.0;
-/// The ship's pull on magnetic liquid: reach (px) and acceleration at the ship (px/s²),
-/// falling linearly to nothing at the reach; the magnetic suit pushes as hard.
-pub const MAGNET_REACH: f32 = 120.0;
-pub const MAGNET_PULL: f32 = 900.0;
 
 /// A suit lying in the cave until the ship touches it.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -74,12 +70,11 @@ pub struct SuitTaken {
     pub suit: SuitKind,
 }
 
-/// The materials the suits involve, by id (absent from a table without them).
+/// The materials the spray suits spray, by id (absent from a table without them).
 #[derive(Resource, Clone, Copy, Debug)]
-pub(super) struct SuitMaterials {
+struct SuitMaterials {
     magma: Option<MaterialId>,
     water: Option<MaterialId>,
-    magnetic: Option<MaterialId>,
 }
 
 pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
@@ -88,11 +83,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
     registry.register::<Wearing>();
     MessageRegistry::register_message::<SuitTaken>(world);
     let table = world.resource::<Particles>().0.table();
-    let materials = SuitMaterials {
-        magma: table.id("magma"),
-        water: table.id("water"),
-        magnetic: table.id("magnetic_liquid"),
-    };
+    let materials = SuitMaterials { magma: table.id("magma"), water: table.id("water") };
     world.insert_resource(materials);
     let ships: Vec<Entity> = world.query_filtered::<Entity, With<Ship>>().iter(world).collect();
     for ship in ships {
@@ -104,8 +95,7 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
         spawn_standing(world, at, SUIT_RING, EntityKind::Suit, SuitPickup { suit: *suit });
     }
     schedule.add_systems((
-        (spray, magnetism)
-            .chain()
+        spray
             .in_set(TickSet::Prepare)
             .after(super::interactors::follow_entities)
             .before(super::particles::run_emitters),
@@ -169,24 +159,5 @@ fn spray(
                 commands.entity(entity).insert(Emitter(sim::Emitter::new(material, pos, vel, rate, None)));
             }
         }
-    }
-}
-
-/// Prepare set: every ship pulls the magnetic liquid near it (the talk: it rushes toward the
-/// ship); one in the magnetic suit pushes it away as hard. Ships in stable-id order.
-pub(super) fn magnetism(
-    materials: Res<SuitMaterials>,
-    mut particles: ResMut<Particles>,
-    ships: Query<(&StableId, &Body, &Wearing)>,
-) {
-    let Some(magnetic) = materials.magnetic else { return };
-    if particles.0.count_by_material()[magnetic.index()] == 0 {
-        return;
-    }
-    let mut list: Vec<_> = ships.iter().collect();
-    list.sort_by_key(|(id, ..)| **id);
-    for (_, body, wearing) in list {
-        let push = if wearing.suit == Some(SuitKind::Magnetic) { MAGNET_PULL } else { -MAGNET_PULL };
-        particles.0.push_material(magnetic, body.pos, MAGNET_REACH, push * TICK_DT);
     }
 }

@@ -31,9 +31,9 @@ const STANDING: f32 = SURVIVOR_RADIUS + 2.5;
 const SURVIVOR_MASS: f32 = 100.0;
 /// Fraction of a falling survivor's speed lost per second to the air.
 const SURVIVOR_DRAG: f32 = 0.5;
-/// The deceleration (px/s²) friction gives a survivor on the ground: still water and the
-/// stream of a spring push them at up to about 500 px/s² and do not move them; a jet or a
-/// flood (800 and more) does, and so does a blast.
+/// The deceleration (px/s²) friction gives a survivor on the ground. On level 1's basin floor,
+/// where the spring's water runs, the water pushed one at up to about 500 px/s², and a jet
+/// pushes at 800 and more: the first leaves them standing, a jet, a flood or a blast does not.
 const GRIP: f32 = 540.0;
 /// What kills a survivor on touch.
 const LETHAL: [&str; 3] = ["magma", "toxic_gas", "fire"];

@@ -290,21 +290,34 @@ impl ParticleWorld {
     /// Pushes free particles within `radius` away from `centre` (velocity change `impulse` px/s
     /// at the centre, falling linearly).
     pub fn blast(&mut self, centre: Vec2, radius: f32, impulse: f32) {
-        self.push_within(Blast { centre, radius, impulse, heat: 0.0, only: None });
+        self.push_within(&[Blast { centre, radius, impulse, heat: 0.0, only: None }]);
     }
 
-    /// [`blast`](Self::blast) for the particles of `material` only; a negative `impulse` pulls
-    /// them toward `centre` (a magnet, applied each tick).
-    pub fn push_material(&mut self, material: MaterialId, centre: Vec2, radius: f32, impulse: f32) {
-        self.push_within(Blast { centre, radius, impulse, heat: 0.0, only: Some(material) });
+    /// [`blast`](Self::blast) for the particles of `material` only, from each of `pushes`
+    /// (centre, radius, impulse) in order, in one pass; a negative impulse pulls them toward its
+    /// centre (magnets, applied each tick).
+    pub fn push_material(&mut self, material: MaterialId, pushes: &[(Vec2, f32, f32)]) {
+        let blasts: Vec<Blast> = pushes
+            .iter()
+            .map(|&(centre, radius, impulse)| Blast {
+                centre,
+                radius,
+                impulse,
+                heat: 0.0,
+                only: Some(material),
+            })
+            .collect();
+        self.push_within(&blasts);
     }
 
-    fn push_within(&mut self, b: Blast) {
-        if !(b.centre.is_finite() && b.radius > 0.0 && b.impulse.is_finite()) {
+    fn push_within(&mut self, blasts: &[Blast]) {
+        let fine = |b: &Blast| b.centre.is_finite() && b.radius > 0.0 && b.impulse.is_finite();
+        let blasts: Vec<Blast> = blasts.iter().copied().filter(fine).collect();
+        if blasts.is_empty() {
             return;
         }
         let dt = self.substep_dt();
-        blast::apply_blasts(&mut self.state.particles, &self.table, &[b], dt, self.config.parallelism);
+        blast::apply_blasts(&mut self.state.particles, &self.table, &blasts, dt, self.config.parallelism);
     }
 
     /// Clears the wall pixels in `rect` and, with `into`, fills them with particles of that
