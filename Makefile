@@ -1,7 +1,8 @@
 # The two commands a newcomer runs (see README): `make play` and `make test`.
 # Both install the missing system packages first (scripts/install-deps.sh), then build.
 
-LEVEL ?= levels/01_water_cave.ron
+# Empty: the title screen. `make play LEVEL=levels/02_magma_cave.ron` plays one level.
+LEVEL ?=
 
 .PHONY: play test deps build
 

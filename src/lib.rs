@@ -1,12 +1,13 @@
 //! magmaflow: a 2D cave-rescue shooter whose world is particles, after the GDC 2010 talk on
 //! PixelJunk Shooter's fluid and particle physics.
 //!
-//! Dependencies point one way: `app`/`main` → `game`, `render`, `input`, `audio` → `sim`,
+//! Dependencies point one way: `app`/`main` → `front` → `game`, `render`, `input`, `audio` → `sim`,
 //! `field`, `level`; `field` imports nothing of the project.
 
 pub mod app;
 pub mod audio;
 pub mod field;
+pub mod front;
 pub mod game;
 pub mod input;
 pub mod level;

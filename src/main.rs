@@ -8,8 +8,9 @@ use clap::{Parser, Subcommand};
 
 mod cli;
 
-use magmaflow::app::SceneBuilder;
+use magmaflow::app::{SceneBuilder, WindowOptions};
 use magmaflow::field::bench as field_bench;
+use magmaflow::front::{Campaign, DataDir, Shell, ShellOptions};
 use magmaflow::game::Game;
 use magmaflow::input::InputFrame;
 use magmaflow::level::Level;
@@ -31,17 +32,18 @@ struct Cli {
 enum Command {
     /// Play a level in a window (gamepad or keyboard), or headless for a number of ticks.
     Play {
-        /// Level file (RON).
-        #[arg(default_value = DEFAULT_LEVEL)]
-        level: PathBuf,
+        /// Level file (RON). Without one the window opens on the title screen, and headless
+        /// plays levels/01_water_cave.ron.
+        level: Option<PathBuf>,
         /// Run without a window or GPU and print a summary.
         #[arg(long)]
         headless: bool,
         /// Ticks to run headless (60 per second; default 600, or the input script's length).
         #[arg(long, requires = "headless")]
         ticks: Option<u64>,
-        /// Headless: play this input script (RON; see `src/replay/script.rs`).
-        #[arg(long, value_name = "SCRIPT", requires = "headless")]
+        /// Play this input script (RON; see `src/replay/script.rs`): headless, the frames of the
+        /// run; in a window, the first frames the menus and the game take.
+        #[arg(long, value_name = "SCRIPT")]
         inputs: Option<PathBuf>,
         /// Record what is played as a replay (written to FILE.part as it goes).
         #[arg(long, value_name = "FILE")]
@@ -58,6 +60,12 @@ enum Command {
         /// Windowed: exit after this many frames (for smoke tests).
         #[arg(long, conflicts_with = "headless")]
         frames: Option<u64>,
+        /// Windowed: write the last of `--frames` frames to this PNG.
+        #[arg(long, value_name = "FILE", requires = "frames")]
+        screenshot: Option<PathBuf>,
+        /// Windowed: the campaign the level select offers.
+        #[arg(long, value_name = "FILE", default_value = magmaflow::front::DEFAULT_CAMPAIGN, conflicts_with = "headless")]
+        campaign: PathBuf,
     },
     /// Replay recorded inputs headless: verify, sync-test, trace, render, snapshot; or run a
     /// folder of regression cases.
@@ -122,14 +130,30 @@ enum BenchTarget {
 fn main() -> ExitCode {
     init_logging();
     match Cli::parse().command {
-        Command::Play { level, headless, ticks, inputs, record, stats_json, trace, every, frames } => {
-            let Some((level, table)) = load_level(&level) else { return ExitCode::from(2) };
-            if headless {
-                let opts = cli::play::HeadlessOpts { ticks, inputs, record, stats_json, trace, every };
-                cli::play::run(&level, table, opts)
-            } else {
-                play_window(level, table, frames, record)
+        Command::Play {
+            level,
+            headless,
+            ticks,
+            inputs,
+            record,
+            stats_json,
+            trace,
+            every,
+            frames,
+            screenshot,
+            campaign,
+        } => {
+            if !headless {
+                let Some(inputs) = inputs.as_deref().map_or(Some(Vec::new()), cli::play::read_script) else {
+                    return ExitCode::from(2);
+                };
+                let opts = WindowOptions { max_frames: frames, screenshot, inputs };
+                return play_window(level.as_deref(), &campaign, opts, record);
             }
+            let path = level.unwrap_or_else(|| PathBuf::from(DEFAULT_LEVEL));
+            let Some((level, table)) = load_level(&path) else { return ExitCode::from(2) };
+            let opts = cli::play::HeadlessOpts { ticks, inputs, record, stats_json, trace, every };
+            cli::play::run(&level, table, opts)
         }
         Command::CheckLevel { file } => match load_level(&file) {
             Some((level, _)) => {
@@ -382,19 +406,40 @@ fn parse_size(text: &str) -> Option<[u32; 2]> {
     Some([w.trim().parse().ok()?, h.trim().parse().ok()?])
 }
 
+/// Opens the window on the title screen, or straight into `level` when one is named (the
+/// campaign may then be missing: the level is played on its own).
 fn play_window(
-    level: Level,
-    materials: MaterialTable,
-    frames: Option<u64>,
+    level: Option<&Path>,
+    campaign: &Path,
+    opts: WindowOptions,
     record: Option<PathBuf>,
 ) -> ExitCode {
-    match magmaflow::app::run(magmaflow::app::PlayOptions {
-        level,
-        materials,
-        max_frames: frames,
-        record,
-        replay: None,
-    }) {
+    let Some(materials) = materials() else { return ExitCode::from(2) };
+    let campaign = match Campaign::load(campaign, &materials) {
+        Ok(c) => c,
+        Err(_) if level.is_some() && !campaign.exists() => Campaign { stages: Vec::new() },
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let level = match level.map(|p| Level::load(p, &materials).map(|l| (l, p))).transpose() {
+        Ok(level) => level,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let data = DataDir::locate();
+    let (mut shell, warnings) = Shell::new(ShellOptions { materials, campaign, data, record });
+    for w in warnings {
+        eprintln!("magmaflow: {w}");
+    }
+    if let Some((level, path)) = level {
+        let stage = shell.campaign().find(path);
+        shell.play(level, stage);
+    }
+    match magmaflow::app::play(shell, opts) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("magmaflow play: {e}");

@@ -18,23 +18,61 @@ fn xvfb_or_skip() -> bool {
     false
 }
 
+/// `magmaflow ARGS` on a 1280x720 Xvfb screen, run in the repository.
+fn under_xvfb(args: &[&str]) -> Command {
+    let mut cmd = Command::new("xvfb-run");
+    cmd.args(["-a", "-s", "-screen 0 1280x720x24", env!("CARGO_BIN_EXE_magmaflow")]).args(args);
+    cmd.current_dir(env!("CARGO_MANIFEST_DIR"));
+    cmd
+}
+
+/// A data folder of the test's own, so a run never touches the player's.
+fn data_dir(test: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("magmaflow-window-{test}-{}", std::process::id()))
+}
+
+#[test]
+fn the_title_screen_opens_the_level_select_from_scripted_input_and_screenshots_it() {
+    if !xvfb_or_skip() {
+        return;
+    }
+    let dir = data_dir("title");
+    std::fs::create_dir_all(&dir).unwrap();
+    let script = dir.join("menu.inputs.ron");
+    std::fs::write(&script, "[(frames: 5), (frames: 2, buttons: [Fire]), (frames: 3)]").unwrap();
+    let shot = dir.join("level-select.png");
+    let out = under_xvfb(&["play", "--frames", "20"])
+        .arg("--inputs")
+        .arg(&script)
+        .arg("--screenshot")
+        .arg(&shot)
+        .env("MAGMAFLOW_DATA_DIR", &dir)
+        .output()
+        .expect("xvfb-run starts");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "play exited with {:?}:\n{err}", out.status);
+    let (w, h, rgba) = magmaflow::render::read_png(&shot).expect("the screenshot is a PNG");
+    assert_eq!((w, h), (1280, 720));
+    // The menu's panel is egui's dark neutral grey, opaque, over the middle of the picture
+    // (the cave behind is blue-black and the rock brown).
+    let grey = |x: u32, y: u32| {
+        let i = ((y * w + x) * 4) as usize;
+        let (r, g, b) = (rgba[i] as i32, rgba[i + 1] as i32, rgba[i + 2] as i32);
+        (r - g).abs() <= 3 && (g - b).abs() <= 3 && (20..=90).contains(&g)
+    };
+    let patch: Vec<(u32, u32)> =
+        (0..40).flat_map(|dy| (0..100).map(move |dx| (w / 2 - 50 + dx, h / 2 - 20 + dy))).collect();
+    let share = patch.iter().filter(|&&(x, y)| grey(x, y)).count() as f32 / patch.len() as f32;
+    assert!(share > 0.6, "no menu panel in the middle: {:.0} % grey", share * 100.0);
+}
+
 #[test]
 fn play_opens_a_window_renders_frames_and_exits_cleanly() {
     if !xvfb_or_skip() {
         return;
     }
-    let out = Command::new("xvfb-run")
-        .args([
-            "-a",
-            "-s",
-            "-screen 0 1280x720x24",
-            env!("CARGO_BIN_EXE_magmaflow"),
-            "play",
-            "--frames",
-            "30",
-        ])
-        .arg("levels/02_magma_cave.ron")
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+    let out = under_xvfb(&["play", "--frames", "30", "levels/02_magma_cave.ron"])
+        .env("MAGMAFLOW_DATA_DIR", data_dir("level"))
         .output()
         .expect("xvfb-run starts");
     let err = String::from_utf8_lossy(&out.stderr);
@@ -47,12 +85,10 @@ fn a_replay_plays_in_a_window_from_the_frame_it_seeks_to() {
     if !xvfb_or_skip() {
         return;
     }
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x720x24", env!("CARGO_BIN_EXE_magmaflow"), "replay"])
-        .args(["tests/replays/01_fly_the_cave.replay", "--seek", "240", "--frames", "20"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("xvfb-run starts");
+    let out =
+        under_xvfb(&["replay", "tests/replays/01_fly_the_cave.replay", "--seek", "240", "--frames", "20"])
+            .output()
+            .expect("xvfb-run starts");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "replay exited with {:?}:\n{err}", out.status);
     let ticks: u64 = err

@@ -1,30 +1,35 @@
 //! The window: a winit `ApplicationHandler` that runs the game at a fixed 60 Hz and renders at
 //! whatever rate the display allows, interpolating between the last two ticks.
 
+use std::collections::VecDeque;
 use std::fmt;
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
 use winit::application::ApplicationHandler;
 use winit::event::{ElementState, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
-use winit::keyboard::PhysicalKey;
-use winit::window::{Window, WindowId};
+use winit::keyboard::{KeyCode, PhysicalKey};
+use winit::window::{Fullscreen, Window, WindowId};
 
+mod camera;
 mod overlay;
 mod playback;
 mod scene;
 mod sound;
 
+pub use camera::follow;
 pub use scene::SceneBuilder;
 pub use sound::tick_sounds;
 
 use crate::audio::{Audio, AudioMode, SoundEvent};
+use crate::front::{Screen, Settings, Shell, decibels};
 use crate::game::{Game, TICK_DT};
-use crate::input::{Gamepads, KeyboardState, merge};
+use crate::input::{Gamepads, InputFrame, KeyboardState, merge};
 use crate::level::Level;
 use crate::render::{Gpu, RenderError, Renderer};
-use crate::replay::{Player, Recorder, header_for};
+use crate::replay::Player;
 use crate::sim::MaterialTable;
 use overlay::Overlay;
 
@@ -32,15 +37,16 @@ use overlay::Overlay;
 /// down instead of freezing in a catch-up spiral.
 const MAX_TICKS_PER_FRAME: u32 = 5;
 
-pub struct PlayOptions {
-    pub level: Level,
-    pub materials: MaterialTable,
-    /// Exit after this many rendered frames (smoke tests); `None` runs until closed.
-    pub max_frames: Option<u64>,
-    /// Record what is played as a replay to this file.
-    pub record: Option<std::path::PathBuf>,
-    /// Play these recorded frames instead of live input, from the given frame on.
-    pub replay: Option<(Vec<crate::input::InputFrame>, u64)>,
+/// What the window runs: the game with its menus, or a recorded replay.
+enum Mode {
+    Play(Box<Shell>),
+    Replay(Box<Replaying>),
+}
+
+struct Replaying {
+    game: Game,
+    player: Player,
+    level_name: String,
 }
 
 #[derive(Debug)]
@@ -71,9 +77,22 @@ struct Surface {
     renderer: Renderer,
 }
 
+/// How the window runs, beyond what it shows.
+#[derive(Clone, Debug, Default)]
+pub struct WindowOptions {
+    /// Exit after this many rendered frames (smoke tests); `None` runs until closed.
+    pub max_frames: Option<u64>,
+    /// Write the last frame shown (with `max_frames`) to this PNG.
+    pub screenshot: Option<PathBuf>,
+    /// Input frames played one a tick before the devices take over (scripted menus and play).
+    pub inputs: Vec<InputFrame>,
+}
+
 struct App {
-    opts: PlayOptions,
-    game: Game,
+    mode: Mode,
+    opts: WindowOptions,
+    /// The scripted frames not yet played.
+    script: VecDeque<InputFrame>,
     surface: Option<Surface>,
     scene: SceneBuilder,
     overlay: Overlay,
@@ -84,74 +103,85 @@ struct App {
     last: Option<Instant>,
     accumulator: f32,
     frames: u64,
-    recorder: Option<Recorder>,
-    /// Replaying instead of live play.
-    player: Option<Player>,
+    /// The shell's game generation last drawn: a new game re-sends its walls.
+    drawn_generation: u64,
+    /// The settings last applied to the keyboard, the sound and the window.
+    applied: Option<Settings>,
+    focused: bool,
     error: Option<AppError>,
 }
 
-/// Opens the window and plays until it is closed (or `max_frames` have been shown).
-pub fn run(mut opts: PlayOptions) -> Result<(), AppError> {
-    let event_loop = EventLoop::new().map_err(|e| AppError::NoDisplay(e.to_string()))?;
-    event_loop.set_control_flow(ControlFlow::Poll);
-    let mut game = Game::new(&opts.level, opts.materials.clone());
-    let player = match opts.replay.take() {
-        Some((inputs, start)) => {
-            let mut player = Player::new(inputs, &mut game);
-            player.seek(&mut game, start).map_err(AppError::Window)?;
-            Some(player)
-        }
-        None => None,
-    };
-    let recorder = match &opts.record {
-        Some(path) => {
-            let header = header_for(&opts.level, &opts.materials, game.particles().config());
-            Some(
-                Recorder::create(path, &header)
-                    .map_err(|e| AppError::Window(format!("cannot record to {}: {e}", path.display())))?,
-            )
-        }
-        None => None,
-    };
-    let mut audio = Audio::new(AudioMode::Device);
-    audio.set_music(true);
-    let mut app = App {
-        opts,
-        game,
-        surface: None,
-        scene: SceneBuilder::default(),
-        overlay: Overlay::default(),
-        keyboard: KeyboardState::default(),
-        pads: Gamepads::new(),
-        audio,
-        sounds: Vec::new(),
-        last: None,
-        accumulator: 0.0,
-        frames: 0,
-        recorder,
-        player,
-        error: None,
-    };
-    event_loop.run_app(&mut app).map_err(|e| AppError::Window(e.to_string()))?;
-    if let Some(r) = app.recorder.take() {
-        let path = r
-            .finish(&mut app.game)
-            .map_err(|e| AppError::Window(format!("cannot finish the recording: {e}")))?;
-        log::info!("recorded {}", path.display());
+/// Opens the window on the shell (its title screen, or the level it is playing) and runs until
+/// the player quits or closes it (or `max_frames` have been shown).
+pub fn play(shell: Shell, opts: WindowOptions) -> Result<(), AppError> {
+    let mut app = App::new(Mode::Play(Box::new(shell)), opts);
+    let result = app.run();
+    if let Mode::Play(shell) = &mut app.mode {
+        shell.close_run();
     }
-    match app.error {
-        Some(e) => Err(e),
-        None => Ok(()),
-    }
+    result
+}
+
+/// Opens the window on a replay of `inputs` on `level`, from frame `start`.
+pub fn replay(
+    level: &Level,
+    materials: MaterialTable,
+    inputs: Vec<InputFrame>,
+    start: u64,
+    opts: WindowOptions,
+) -> Result<(), AppError> {
+    let mut game = Game::new(level, materials);
+    let mut player = Player::new(inputs, &mut game);
+    player.seek(&mut game, start).map_err(AppError::Window)?;
+    let replaying = Replaying { game, player, level_name: level.file.name.clone() };
+    App::new(Mode::Replay(Box::new(replaying)), opts).run()
 }
 
 impl App {
+    fn new(mode: Mode, opts: WindowOptions) -> App {
+        let mut audio = Audio::new(AudioMode::Device);
+        audio.set_music(true);
+        App {
+            mode,
+            script: opts.inputs.iter().copied().collect(),
+            opts,
+            surface: None,
+            scene: SceneBuilder::default(),
+            overlay: Overlay::default(),
+            keyboard: KeyboardState::default(),
+            pads: Gamepads::new(),
+            audio,
+            sounds: Vec::new(),
+            last: None,
+            accumulator: 0.0,
+            frames: 0,
+            drawn_generation: 0,
+            applied: None,
+            focused: false,
+            error: None,
+        }
+    }
+
+    fn run(&mut self) -> Result<(), AppError> {
+        let event_loop = EventLoop::new().map_err(|e| AppError::NoDisplay(e.to_string()))?;
+        event_loop.set_control_flow(ControlFlow::Poll);
+        event_loop.run_app(self).map_err(|e| AppError::Window(e.to_string()))?;
+        match self.error.take() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    fn title(&self) -> String {
+        match &self.mode {
+            Mode::Play(_) => "magmaflow".to_string(),
+            Mode::Replay(r) => format!("magmaflow - replay of {}", r.level_name),
+        }
+    }
+
     fn open_window(&mut self, event_loop: &ActiveEventLoop) -> Result<Surface, AppError> {
         let attrs = Window::default_attributes()
-            .with_title(match self.player {
-                Some(_) => format!("magmaflow - replay of {}", self.opts.level.file.name),
-                None => format!("magmaflow - {}", self.opts.level.file.name),
-            })
+            .with_title(self.title())
             .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 720.0));
         let window = Arc::new(event_loop.create_window(attrs).map_err(|e| AppError::Window(e.to_string()))?);
         let instance = Gpu::instance();
@@ -169,10 +199,14 @@ impl App {
         if surface.get_capabilities(&adapter).formats.contains(&linear) {
             config.format = linear;
         }
+        if self.opts.screenshot.is_some() {
+            config.usage |= wgpu::TextureUsages::COPY_SRC;
+        }
         surface.configure(&gpu.device, &config);
         let renderer = Renderer::new_for_surface(gpu, config.format, [config.width, config.height])
             .map_err(AppError::Render)?;
         self.scene.walls_dirty();
+        self.applied = None;
         Ok(Surface { window, surface, config, renderer })
     }
 
@@ -186,40 +220,63 @@ impl App {
         let now = Instant::now();
         let elapsed = self.last.map_or(0.0, |t| (now - t).as_secs_f32());
         self.last = Some(now);
-        if self.player.is_some() {
-            if self.player.as_mut().map_or(0, |p| p.advance(&mut self.game, elapsed)) > 0 {
-                self.play_tick_sounds();
+        let shell = match &mut self.mode {
+            Mode::Replay(r) => {
+                if r.player.advance(&mut r.game, elapsed) > 0 {
+                    self.sounds.clear();
+                    tick_sounds(&mut r.game, &mut self.sounds);
+                    self.audio.play(&self.sounds);
+                }
+                return r.player.alpha();
             }
-            return self.player.as_ref().map_or(1.0, Player::alpha);
-        }
+            Mode::Play(shell) => shell,
+        };
         self.accumulator = (self.accumulator + elapsed).min(TICK_DT * MAX_TICKS_PER_FRAME as f32);
         self.pads.poll();
         while self.accumulator >= TICK_DT {
-            let input = merge(self.pads.frame(), self.keyboard.frame());
-            let tick = self.game.tick();
-            self.game.step(input);
+            let live = merge(self.pads.frame(), self.keyboard.frame());
+            let input = self.script.pop_front().unwrap_or(live);
             self.accumulator -= TICK_DT;
-            if let Some(r) = self.recorder.as_mut()
-                && let Err(e) = r.record(input, &mut self.game)
+            self.sounds.clear();
+            if shell.tick(input)
+                && let Some(game) = shell.game_mut()
             {
-                log::warn!("recording stopped: {e}");
-                self.recorder = None;
+                tick_sounds(game, &mut self.sounds);
             }
-            if self.game.tick() != tick {
-                self.play_tick_sounds();
-            }
+            // Called every tick, even silent, so the mock backend's clock keeps up.
+            self.audio.play(&self.sounds);
         }
-        if self.game.paused() { 1.0 } else { self.accumulator / TICK_DT }
+        if shell.screen() == Screen::Playing { self.accumulator / TICK_DT } else { 1.0 }
     }
 
-    fn play_tick_sounds(&mut self) {
-        self.sounds.clear();
-        tick_sounds(&mut self.game, &mut self.sounds);
-        self.audio.play(&self.sounds);
+    /// Brings the keyboard, the sound and the window in line with the player's settings.
+    fn apply_settings(&mut self) {
+        let Mode::Play(shell) = &self.mode else { return };
+        let settings = shell.settings();
+        if self.applied.as_ref() == Some(settings) {
+            return;
+        }
+        self.keyboard.set_bindings(settings.keys.clone());
+        self.audio.set_volumes(decibels(settings.music_volume), decibels(settings.effects_volume));
+        if let Some(s) = self.surface.as_ref() {
+            s.window.set_fullscreen(settings.fullscreen.then_some(Fullscreen::Borderless(None)));
+        }
+        self.applied = Some(settings.clone());
     }
 
     fn redraw(&mut self, event_loop: &ActiveEventLoop) {
         let alpha = self.advance();
+        self.apply_settings();
+        if let Mode::Play(shell) = &self.mode {
+            if shell.quit_requested() {
+                event_loop.exit();
+                return;
+            }
+            if shell.generation() != self.drawn_generation {
+                self.drawn_generation = shell.generation();
+                self.scene.walls_dirty();
+            }
+        }
         let Some(s) = self.surface.as_mut() else { return };
         let texture = match s.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
@@ -230,25 +287,76 @@ impl App {
             _ => return,
         };
         let view = texture.texture.create_view(&wgpu::TextureViewDescriptor::default());
-        let status = self.player.as_ref().map(|p| format!("Replay: {}   {}", p.status(), playback::HELP));
-        self.overlay.update(
-            self.game.paused(),
-            &self.opts.level.file.name,
-            [s.config.width, s.config.height],
-            status.as_deref(),
-        );
-        let mut frame = self.scene.build(&mut self.game, alpha);
+        let size = [s.config.width, s.config.height];
+        let ppp = overlay::pixels_per_point(size[1], s.window.scale_factor() as f32);
+        let (game, shell_view, status, in_run) = match &mut self.mode {
+            Mode::Play(shell) => {
+                let view = shell.view();
+                let in_run = matches!(view.screen, Screen::Playing | Screen::Paused | Screen::Ended);
+                (shell.game_mut(), Some(view), None, in_run)
+            }
+            Mode::Replay(r) => {
+                let status = format!("Replay: {}   {}", r.player.status(), playback::HELP);
+                (Some(&mut r.game), None, Some(status), true)
+            }
+        };
+        let Some(game) = game else { return };
+        let tick = game.tick();
+        self.overlay.update(shell_view.as_ref(), status.as_deref(), size, ppp);
+        let focus = game.ship().map_or(glam::Vec2::NAN, |ship| ship.prev_pos.lerp(ship.pos, alpha));
+        let map = [game.walls().width(), game.walls().height()];
+        let mut frame = self.scene.build(game, alpha);
+        frame.camera = camera::follow(map, size, focus);
+        frame.hud.visible = in_run;
         frame.egui = self.overlay.layer();
         s.renderer.render(&frame, &view);
         self.overlay.rendered();
+        self.frames += 1;
+        let last = self.opts.max_frames.is_some_and(|n| self.frames >= n);
+        if last
+            && let Some(path) = &self.opts.screenshot
+            && let Err(e) = screenshot(&s.renderer, &texture.texture, path)
+        {
+            self.error = Some(AppError::Render(e));
+        }
         s.window.pre_present_notify();
         s.renderer.gpu().queue.present(texture);
-        self.frames += 1;
-        if self.opts.max_frames.is_some_and(|n| self.frames >= n) {
-            log::info!("shown {} frames, {} ticks; exiting", self.frames, self.game.tick());
+        if last {
+            log::info!("shown {} frames, {tick} ticks; exiting", self.frames);
             event_loop.exit();
         }
     }
+
+    fn key(&mut self, code: KeyCode, state: ElementState, repeat: bool) {
+        let pressed = state == ElementState::Pressed && !repeat;
+        match &mut self.mode {
+            Mode::Replay(r) => {
+                if pressed {
+                    playback::key(&mut r.player, &mut r.game, code);
+                }
+            }
+            Mode::Play(shell) if pressed && shell.wants_key() => shell.bind_key(code),
+            Mode::Play(shell) if pressed && code == KeyCode::F11 => shell.toggle_fullscreen(),
+            Mode::Play(_) => match state {
+                ElementState::Pressed if !repeat => self.keyboard.key_down(code),
+                ElementState::Pressed => {}
+                ElementState::Released => self.keyboard.key_up(code),
+            },
+        }
+    }
+}
+
+/// Writes the window's frame `texture` (BGRA or RGBA) to `path` as an RGBA PNG.
+fn screenshot(
+    renderer: &Renderer,
+    texture: &wgpu::Texture,
+    path: &std::path::Path,
+) -> Result<(), RenderError> {
+    let mut pixels = renderer.read_texture(texture)?;
+    if matches!(texture.format(), wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb) {
+        pixels.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+    }
+    crate::render::write_png(path, texture.width(), texture.height(), &pixels)
 }
 
 impl ApplicationHandler for App {
@@ -275,19 +383,18 @@ impl ApplicationHandler for App {
                     }
                 }
             }
+            WindowEvent::Focused(true) => self.focused = true,
+            // Only a window that had focus loses it: some systems report a new window unfocused.
+            WindowEvent::Focused(false) if self.focused => {
+                self.focused = false;
+                self.keyboard.release_all();
+                if let Mode::Play(shell) = &mut self.mode {
+                    shell.focus_lost();
+                }
+            }
             WindowEvent::KeyboardInput { event, .. } => {
                 if let PhysicalKey::Code(code) = event.physical_key {
-                    if let Some(player) = self.player.as_mut() {
-                        if event.state == ElementState::Pressed && !event.repeat {
-                            playback::key(player, &mut self.game, code);
-                        }
-                        return;
-                    }
-                    match event.state {
-                        ElementState::Pressed if !event.repeat => self.keyboard.key_down(code),
-                        ElementState::Pressed => {}
-                        ElementState::Released => self.keyboard.key_up(code),
-                    }
+                    self.key(code, event.state, event.repeat);
                 }
             }
             WindowEvent::RedrawRequested => self.redraw(event_loop),

@@ -18,6 +18,11 @@ use kira::{AudioManager, AudioManagerSettings, DefaultBackend, Tween};
 use super::mix::{Cue, MixState, SoundEvent, plan};
 use super::synth::{self, SoundId};
 
+/// The music loop's level under the effects, dB.
+const MUSIC_DB: f32 = -6.0;
+/// kira's silence.
+const SILENT_DB: f32 = -60.0;
+
 /// Effects playing at once at most (music not counted); new cues beyond it are dropped.
 pub const MAX_VOICES: usize = 16;
 /// The mock backend renders one 1/60 s tick per `process()` call at this rate
@@ -51,6 +56,9 @@ pub struct Audio {
     pub last_cues: Vec<Cue>,
     /// Cues dropped because [`MAX_VOICES`] were busy.
     pub dropped: u64,
+    /// The player's volumes, dB added to the music and to every effect.
+    music_db: f32,
+    effects_db: f32,
 }
 
 fn silent_manager() -> Manager {
@@ -100,6 +108,8 @@ impl Audio {
             music: None,
             last_cues: Vec::new(),
             dropped: 0,
+            music_db: 0.0,
+            effects_db: 0.0,
         }
     }
 
@@ -147,7 +157,8 @@ impl Audio {
             let Some(data) = self.data(cue.sound) else {
                 continue;
             };
-            let data = data.volume(cue.decibels()).playback_rate(f64::from(cue.rate));
+            let volume = (cue.decibels() + self.effects_db).max(SILENT_DB);
+            let data = data.volume(volume).playback_rate(f64::from(cue.rate));
             if let Some(handle) = self.start(data) {
                 self.voices.push(handle);
                 self.last_cues.push(cue);
@@ -168,8 +179,21 @@ impl Audio {
             return;
         }
         if let Some(data) = self.data(SoundId::Music) {
-            self.music = self.start(data.loop_region(..).volume(-6.0));
+            self.music = self.start(data.loop_region(..).volume(self.music_volume()));
         }
+    }
+
+    /// The player's music and effects volumes, dB (0 as mixed, -60 silent).
+    pub fn set_volumes(&mut self, music_db: f32, effects_db: f32) {
+        (self.music_db, self.effects_db) = (music_db, effects_db);
+        let volume = self.music_volume();
+        if let Some(h) = self.music.as_mut() {
+            h.set_volume(volume, Tween::default());
+        }
+    }
+
+    fn music_volume(&self) -> f32 {
+        (MUSIC_DB + self.music_db).max(SILENT_DB)
     }
 
     /// Whether the music loop is playing.

@@ -25,22 +25,18 @@ pub struct HeadlessOpts {
 /// Frames played headless when neither `--ticks` nor a script says.
 const DEFAULT_TICKS: u64 = 600;
 
+/// Reads an input script, printing what is wrong with it; `None` when it is bad.
+pub fn read_script(path: &std::path::Path) -> Option<Vec<InputFrame>> {
+    let parsed = std::fs::read_to_string(path)
+        .map_err(|e| format!("{}: cannot read: {e}", path.display()))
+        .and_then(|text| parse_script(&text, &path.display().to_string()).map_err(|e| e.to_string()));
+    parsed.map_err(|e| eprintln!("{e}")).ok()
+}
+
 pub fn run(level: &Level, table: MaterialTable, opts: HeadlessOpts) -> ExitCode {
-    let mut frames = match &opts.inputs {
-        Some(path) => match std::fs::read_to_string(path) {
-            Ok(text) => match parse_script(&text, &path.display().to_string()) {
-                Ok(f) => f,
-                Err(e) => {
-                    eprintln!("{e}");
-                    return ExitCode::from(2);
-                }
-            },
-            Err(e) => {
-                eprintln!("{}: cannot read: {e}", path.display());
-                return ExitCode::from(2);
-            }
-        },
-        None => Vec::new(),
+    let mut frames = match opts.inputs.as_deref().map_or(Some(Vec::new()), read_script) {
+        Some(frames) => frames,
+        None => return ExitCode::from(2),
     };
     let ticks = opts.ticks.unwrap_or(if opts.inputs.is_some() { frames.len() as u64 } else { DEFAULT_TICKS });
     if ticks > MAX_FRAMES {

@@ -125,15 +125,9 @@ fn play_window(args: &ReplayArgs, loaded: Loaded) -> ExitCode {
     for f in &loaded.forced {
         eprintln!("{}: warning: {f} (playing anyway)", loaded.file);
     }
-    let replay = Some((loaded.replay.inputs(), args.seek.unwrap_or(0)));
-    let opts = magmaflow::app::PlayOptions {
-        level: loaded.level,
-        materials: loaded.materials,
-        max_frames: args.frames,
-        record: None,
-        replay,
-    };
-    match magmaflow::app::run(opts) {
+    let inputs = loaded.replay.inputs();
+    let opts = magmaflow::app::WindowOptions { max_frames: args.frames, ..Default::default() };
+    match magmaflow::app::replay(&loaded.level, loaded.materials, inputs, args.seek.unwrap_or(0), opts) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("magmaflow replay: {e}");

@@ -105,6 +105,12 @@ pub(super) fn report(
 }
 
 impl Game {
+    /// The level's result so far; `None` on a sandbox level (format 1).
+    pub fn result(&mut self) -> Option<LevelResult> {
+        let tick = self.tick();
+        level_result(self.world_mut(), tick)
+    }
+
     /// What is drawn and heard this tick, entities in stable-id order.
     pub fn view(&mut self) -> GameView {
         let tick = self.tick();
@@ -148,8 +154,7 @@ impl Game {
         let pods = by_id(q.iter(world).map(|(id, p, b)| (id, (b.pos, full(p)))));
         let mut q = world.query::<(&StableId, &Electromagnet, &Body)>();
         let magnets = by_id(q.iter(world).map(|(id, m, b)| (id, (b.pos, m.on))));
-        let mut q = world.query::<&Goal>();
-        let result = q.iter(world).next().map(|g| LevelResult::of(g, tick));
+        let result = level_result(world, tick);
         GameView {
             survivors,
             exits,
@@ -168,6 +173,11 @@ impl Game {
             report: *world.resource::<TickReport>(),
         }
     }
+}
+
+fn level_result(world: &mut World, tick: u64) -> Option<LevelResult> {
+    let mut q = world.query::<&Goal>();
+    q.iter(world).next().map(|g| LevelResult::of(g, tick))
 }
 
 /// The items in stable-id order (queries iterate in archetype order).

@@ -12,6 +12,8 @@ pub mod button {
     pub const LASER: u16 = 1 << 1;
     pub const PAUSE: u16 = 1 << 2;
     pub const GRAB: u16 = 1 << 3;
+    /// Restart the level: read by the menus, never given to the game.
+    pub const RESTART: u16 = 1 << 4;
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]

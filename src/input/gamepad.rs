@@ -10,7 +10,8 @@ const DEAD_ZONE: f32 = 0.15;
 
 pub struct Gamepads {
     gilrs: Option<Gilrs>,
-    pause_pressed: bool,
+    /// Start and Select (Back) are edges: pressed since the last frame.
+    pressed: u16,
 }
 
 impl Gamepads {
@@ -23,17 +24,18 @@ impl Gamepads {
                 None
             }
         };
-        Gamepads { gilrs, pause_pressed: false }
+        Gamepads { gilrs, pressed: 0 }
     }
 
-    /// Drains gilrs' event queue: connections, disconnections, and the Start edge.
+    /// Drains gilrs' event queue: connections, disconnections, and the Start and Select edges.
     pub fn poll(&mut self) {
         let Some(gilrs) = self.gilrs.as_mut() else { return };
         while let Some(event) = gilrs.next_event() {
             match event.event {
                 EventType::Connected => log::info!("gamepad connected: {}", gilrs.gamepad(event.id).name()),
                 EventType::Disconnected => log::info!("gamepad disconnected"),
-                EventType::ButtonPressed(Button::Start, _) => self.pause_pressed = true,
+                EventType::ButtonPressed(Button::Start, _) => self.pressed |= button::PAUSE,
+                EventType::ButtonPressed(Button::Select, _) => self.pressed |= button::RESTART,
                 _ => {}
             }
         }
@@ -47,7 +49,7 @@ impl Gamepads {
     pub fn frame(&mut self) -> Option<InputFrame> {
         let gilrs = self.gilrs.as_ref()?;
         let (_, pad) = gilrs.gamepads().next()?;
-        let mut buttons = 0;
+        let mut buttons = std::mem::take(&mut self.pressed);
         let held = |b: Button| pad.is_pressed(b);
         if held(Button::South) || held(Button::RightTrigger) {
             buttons |= button::FIRE;
@@ -57,9 +59,6 @@ impl Gamepads {
         }
         if held(Button::West) || held(Button::LeftTrigger) {
             buttons |= button::GRAB;
-        }
-        if std::mem::take(&mut self.pause_pressed) {
-            buttons |= button::PAUSE;
         }
         // gilrs reports stick y up-positive; the game is y-down.
         Some(InputFrame {

@@ -7,4 +7,4 @@ mod keyboard;
 
 pub use frame::{AXIS_MAX, InputFrame, button, quantise_axis};
 pub use gamepad::{Gamepads, merge};
-pub use keyboard::KeyboardState;
+pub use keyboard::{KeyAction, KeyBindings, KeyboardState};

@@ -9,14 +9,13 @@ mod validate;
 
 use std::path::Path;
 
-pub use error::{LevelError, LevelErrors};
+pub use error::{LevelError, LevelErrors, Problems};
 pub use locate::{Locations, TextPos, locate};
 pub use raster::{lattice_points, rasterise_soft_rock, rasterise_walls};
 pub use schema::{Base, Emitter, EntitySpec, LEVEL_VERSION, LevelFile, Pool, Shape, SuitKind, WallShape};
 
 use crate::field::WallMap;
 use crate::sim::MaterialTable;
-use error::Problems;
 
 /// A level that passed validation, with its wall bitmap.
 #[derive(Clone, Debug)]
