@@ -234,6 +234,29 @@ fn a_missile_blast_detonates_explosives_and_kills_a_survivor_it_hits() {
 }
 
 #[test]
+fn an_explosive_stores_fire_kills_the_survivor_beside_it_and_not_one_further_off() {
+    let pools = "(material: \"explosive\", shape: Rect(min: (120, 150), max: (150, 190)), spacing: 4.0)";
+    let people = "Survivor(pos: (160, 186)), Survivor(pos: (222, 186)), Exit(pos: (200, 40))";
+    let mut game = level((40.0, 60.0), people, pools);
+    let fire = game.particles().table().id("fire").expect("the table has fire");
+    let once = InputFrame { aim_x: 110, aim_y: 127, buttons: button::FIRE, ..InputFrame::NEUTRAL };
+    let frames = std::iter::once(once).chain(std::iter::repeat_n(InputFrame::NEUTRAL, 120));
+    let (mut detonated, mut most_fire, mut lost) = (0, 0, Vec::new());
+    for f in frames {
+        game.step(f);
+        detonated += game.particles().explosions().len();
+        most_fire = most_fire.max(game.particles().count_by_material()[fire.index()]);
+        lost.extend(game.messages::<magmaflow::game::Lost>());
+    }
+    assert!(detonated > 50, "the missile sets the store off: {detonated} went off");
+    assert_eq!(most_fire as usize, detonated, "each explosive that went off left one particle of fire");
+    assert_eq!(lost.len(), 1, "only the survivor beside the store dies: {lost:?}");
+    assert_eq!(lost[0].cause, magmaflow::game::Cause::Material(fire), "killed by the fire");
+    assert_eq!(game.particles().count_by_material()[fire.index()], 0, "the fire burns out");
+    assert_eq!(result(&mut game).rescued + result(&mut game).lost, 1, "the far survivor still waits");
+}
+
+#[test]
 fn a_gem_the_ship_touches_is_collected_for_score() {
     let mut game =
         level((120.0, 150.0), "Gem(pos: (120, 186)), Gem(pos: (200, 60)), Exit(pos: (40, 40))", "");

@@ -113,6 +113,7 @@ fn each_shipped_level_hashes_as_pinned_at_tick_600() {
         ("02_magma_cave.ron", "fada491cce5fbcdd"),
         ("03_ice_cave.ron", "82a5e5340bcba17e"),
         ("04_magnetic_cave.ron", "d75ddda1481037b7"),
+        ("05_powder_cave.ron", "d3162335561f7f3a"),
     ];
     let names: Vec<&str> = pinned.iter().map(|(n, _)| *n).collect();
     assert_eq!(names, common::shipped_level_names(), "every shipped level is pinned");

@@ -180,7 +180,7 @@ fn contact_heat(
 
 /// Rules set: each live enemy's gauge takes the heat its interactors received; a full gauge
 /// or a missile's touch destroys it, and its interactors leave the world.
-fn damage(
+pub(super) fn damage(
     coolants: Res<Coolants>,
     mut particles: ResMut<Particles>,
     mut heated: MessageReader<Heated>,

@@ -4,6 +4,7 @@
 
 mod coupling;
 mod enemies;
+mod fireballs;
 mod flight;
 mod gates;
 mod goal;
@@ -134,6 +135,7 @@ impl Game {
         coupling::install(&mut world, &mut schedule);
         rules::install(&mut world, &mut schedule);
         missiles::install(&mut world, &mut schedule);
+        fireballs::install(&mut world, &mut schedule);
         laser::install(&mut world, &mut schedule, level);
         spin::install(&mut world, &mut schedule);
         enemies::install(&mut world, &mut schedule, level);
