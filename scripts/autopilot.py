@@ -2,18 +2,29 @@
 # script (RON) that does it, by re-running the headless game after each 12-frame segment and
 # steering from the ship's final position and velocity (a proportional controller on velocity).
 #
-#   python3 scripts/autopilot.py LEVEL OUT.inputs.ron ROUTE
+#   python3 scripts/autopilot.py LEVEL OUT.inputs.ron ROUTE [PREFIX.inputs.ron SKIP]
+#
+# With PREFIX and SKIP it starts from the frames of PREFIX (a script this tool wrote, flown
+# along the first SKIP waypoints of ROUTE) and flies the rest: a route is mended from the
+# waypoint that failed without flying the good part again.
 #
 # ROUTE is a JSON file (the corpus keeps each case's as NAME.route.json, to fly it again when
 # the physics changes) or the JSON text itself: a list of waypoints {"x", "y"} with optional "r" (how close counts, px),
 # "grab": true (hold the claw), and "until": "rescued" with "count" (stay until that many are
 # rescued) or "completed" (until the level is complete). Needs the release build.
-import json, os, subprocess, sys, math
+import json, os, re, subprocess, sys, math
 level, out, route = sys.argv[1], sys.argv[2], sys.argv[3]
 route = json.load(open(route)) if os.path.isfile(route) else json.loads(route)
 SEG = 12
 BIN = "target/release/magmaflow"
 steps = []  # (frames, mx, my, buttons, aim)
+if len(sys.argv) == 6:
+    line = re.compile(r"\(frames: (\d+), move: \((-?\d+), (-?\d+)\)(?:, aim: \((-?\d+), (-?\d+)\))?(?:, buttons: \[([^\]]*)\])?\)")
+    for m in line.finditer(open(sys.argv[4]).read()):
+        aim = (int(m[4]), int(m[5])) if m[4] else None
+        buttons = [b.strip() for b in m[6].split(",")] if m[6] else []
+        steps.append((int(m[1]), int(m[2]), int(m[3]), buttons, aim))
+    route = route[int(sys.argv[5]):]
 def script_text():
     parts = []
     for n, mx, my, buttons, aim in steps:

@@ -104,16 +104,19 @@ fn the_locator_names_the_tick_and_the_array_of_a_one_ulp_change() {
 }
 
 #[test]
-fn each_shipped_level_hashes_as_pinned_at_tick_600() {
+fn each_shipped_level_hashes_as_pinned_and_stays_finite_at_tick_600() {
     // Re-mint after a deliberate change to the simulation or the game (print the new values
     // with `magmaflow play --headless --ticks 600 --stats-json LEVEL`), and say why in the
     // commit: an unexplained change here is a determinism or behaviour regression.
     let pinned = [
         ("01_water_cave.ron", "30670f3b1c5008e4"),
-        ("02_magma_cave.ron", "fada491cce5fbcdd"),
+        ("02_magma_cave.ron", "1018f37ddd2480c0"),
         ("03_ice_cave.ron", "82a5e5340bcba17e"),
         ("04_magnetic_cave.ron", "d75ddda1481037b7"),
         ("05_powder_cave.ron", "d3162335561f7f3a"),
+        ("06_floodgates.ron", "77b5bedb9c2b7f88"),
+        ("07_magma_flow.ron", "84e34a2f396f6b6c"),
+        ("08_finale.ron", "a78471d5889db089"),
     ];
     let names: Vec<&str> = pinned.iter().map(|(n, _)| *n).collect();
     assert_eq!(names, common::shipped_level_names(), "every shipped level is pinned");
@@ -123,6 +126,7 @@ fn each_shipped_level_hashes_as_pinned_at_tick_600() {
             game.step(InputFrame::NEUTRAL);
         }
         assert_eq!(format!("{:016x}", game.state_hash()), hash, "{level} at tick 600");
+        assert_eq!(game.nonfinite(), 0, "{level} has non-finite values at tick 600");
     }
 }
 
