@@ -292,7 +292,7 @@ impl App {
         let (game, shell_view, status, in_run) = match &mut self.mode {
             Mode::Play(shell) => {
                 let view = shell.view();
-                let in_run = matches!(view.screen, Screen::Playing | Screen::Paused | Screen::Ended);
+                let in_run = view.screen.in_run();
                 (shell.game_mut(), Some(view), None, in_run)
             }
             Mode::Replay(r) => {

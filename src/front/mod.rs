@@ -15,4 +15,4 @@ pub use menu::{Nav, NavReader};
 pub use progress::{Best, Progress};
 pub use settings::{Settings, decibels};
 pub use shell::{Screen, Shell, ShellOptions, ShellView};
-pub use store::{DATA_DIR_ENV, DataDir, load_or_default, save, write_atomically};
+pub use store::{DATA_DIR_ENV, DataDir, load_or_default, save};

@@ -30,6 +30,14 @@ pub enum Screen {
     Ended,
 }
 
+impl Screen {
+    /// Whether the screen shows a run of a level (playing it, paused or at its end) rather
+    /// than the menus in front of the preview.
+    pub fn in_run(self) -> bool {
+        matches!(self, Screen::Playing | Screen::Paused | Screen::Ended)
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Action {
     Campaign,
@@ -173,9 +181,10 @@ impl Shell {
 
     /// The game on screen: the run's, or the preview behind the menus.
     pub fn game_mut(&mut self) -> Option<&mut Game> {
-        match self.screen {
-            Screen::Playing | Screen::Paused | Screen::Ended => self.run.as_mut().map(|r| &mut r.game),
-            Screen::Title | Screen::LevelSelect | Screen::Settings => self.backdrop.as_mut().map(|(_, g)| g),
+        if self.in_run() {
+            self.run.as_mut().map(|r| &mut r.game)
+        } else {
+            self.backdrop.as_mut().map(|(_, g)| g)
         }
     }
 
@@ -189,7 +198,7 @@ impl Shell {
     }
 
     fn in_run(&self) -> bool {
-        matches!(self.screen, Screen::Playing | Screen::Paused | Screen::Ended)
+        self.screen.in_run()
     }
 
     /// Plays `level` now (from the command line); `stage` when the campaign has it.
