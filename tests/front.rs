@@ -60,6 +60,13 @@ fn confirm(shell: &mut Shell) {
     press(shell, button::FIRE);
 }
 
+/// From the title screen, through the level select, into the first (open) level.
+fn start_the_first_hop(shell: &mut Shell) {
+    confirm(shell);
+    confirm(shell);
+    assert_eq!((shell.screen(), shell.level_name()), (Screen::Playing, "Hop"));
+}
+
 /// Flies a hop level: down onto the survivor with the claw, then right past the gem into the
 /// exit. Returns the ticks it took.
 fn fly_the_hop(shell: &mut Shell) -> usize {
@@ -172,8 +179,7 @@ fn restart_from_the_pause_menu_or_the_pad_resets_the_tick_and_the_state_hash() {
 fn the_pause_menu_resumes_goes_back_to_the_level_select_and_quits() {
     let data = data_dir("pause");
     let (mut shell, _) = shell(&data);
-    confirm(&mut shell);
-    confirm(&mut shell);
+    start_the_first_hop(&mut shell);
     (0..10).for_each(|_| _ = shell.tick(InputFrame::NEUTRAL));
     press(&mut shell, button::PAUSE);
     assert_eq!(shell.screen(), Screen::Paused);
@@ -208,8 +214,7 @@ fn the_pause_menu_resumes_goes_back_to_the_level_select_and_quits() {
 fn a_run_saved_from_the_end_screen_is_a_replay_that_verifies() {
     let data = data_dir("save");
     let (mut shell, _) = shell(&data);
-    confirm(&mut shell);
-    confirm(&mut shell);
+    start_the_first_hop(&mut shell);
     fly_the_hop(&mut shell);
     down(&mut shell, 2);
     assert_eq!(shell.view().items[shell.view().focus], ("Save the replay".to_string(), true));

@@ -43,12 +43,7 @@ impl Campaign {
     /// Reads the campaign and every level it lists.
     pub fn load(path: &Path, materials: &MaterialTable) -> Result<Campaign, LevelErrors> {
         let source = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            let locations = locate("");
-            let mut p = Problems::new(&source, &locations);
-            p.push_at(TextPos { line: 1, col: 1 }, format!("cannot read: {e}"));
-            p.fail()
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|e| LevelErrors::unreadable(&source, &e))?;
         let locations = locate(&text);
         let mut problems = Problems::new(&source, &locations);
         let file: CampaignFile = match ron::Options::default().from_str(&text) {
@@ -79,12 +74,10 @@ impl Campaign {
                 Err(e) => level_errors.extend(e.0),
             }
         }
-        problems.into_result().map_err(|mut e| {
-            e.0.append(&mut level_errors);
-            e
-        })?;
-        if !level_errors.is_empty() {
-            return Err(LevelErrors(level_errors));
+        let mut errors = problems.into_result().err().map_or_else(Vec::new, |e| e.0);
+        errors.append(&mut level_errors);
+        if !errors.is_empty() {
+            return Err(LevelErrors(errors));
         }
         Ok(Campaign { stages })
     }

@@ -39,6 +39,14 @@ impl fmt::Display for LevelErrors {
 
 impl std::error::Error for LevelErrors {}
 
+impl LevelErrors {
+    /// The one problem of a file that cannot be read, placed at its start.
+    pub fn unreadable(file: &str, e: &std::io::Error) -> LevelErrors {
+        let reason = format!("cannot read: {e}");
+        LevelErrors(vec![LevelError { file: file.to_string(), line: 1, col: 1, path: String::new(), reason }])
+    }
+}
+
 /// Collects problems for one file, placing each by its field path.
 pub struct Problems<'a> {
     file: &'a str,

@@ -66,13 +66,7 @@ impl Level {
         let source = path.display().to_string();
         match std::fs::read_to_string(path) {
             Ok(text) => Level::parse(&text, &source, materials),
-            Err(e) => Err(LevelErrors(vec![LevelError {
-                file: source,
-                line: 1,
-                col: 1,
-                path: String::new(),
-                reason: format!("cannot read: {e}"),
-            }])),
+            Err(e) => Err(LevelErrors::unreadable(&source, &e)),
         }
     }
 }

@@ -310,10 +310,6 @@ impl Shell {
     fn enter(&mut self, screen: Screen, focus: usize) {
         self.screen = screen;
         self.focus = focus;
-        if !self.in_run() {
-            let shown = self.backdrop.as_ref().map_or(0, |(i, _)| *i);
-            self.show_backdrop(shown);
-        }
     }
 
     fn navigate(&mut self, nav: Nav) {
