@@ -156,10 +156,11 @@ fn main() -> ExitCode {
             cli::play::run(&level, table, opts)
         }
         Command::CheckLevel { file } => match load_level(&file) {
-            Some((level, _)) => {
+            Some((level, table)) => {
                 let goal = if level.file.is_sandbox() { "; format 1: a sandbox with no goal" } else { "" };
+                let runs = magmaflow::game::level_materials(&level, &table).names().join(", ");
                 println!(
-                    "{}: ok ({}, {}x{}{goal})",
+                    "{}: ok ({}, {}x{}{goal}; materials: {runs})",
                     file.display(),
                     level.file.name,
                     level.file.size.0,

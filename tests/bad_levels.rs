@@ -6,10 +6,12 @@ use std::path::Path;
 use std::process::Command;
 
 /// Every rule of src/level/validate.rs has its file here.
-const RULES: [&str; 10] = [
+const RULES: [&str; 12] = [
     "version",
     "size",
     "unknown_material",
+    "undeclared_material",
+    "declared_twice",
     "short_polygon",
     "ship_in_rock",
     "spacing",

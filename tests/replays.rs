@@ -109,14 +109,14 @@ fn each_shipped_level_hashes_as_pinned_and_stays_finite_at_tick_600() {
     // with `magmaflow play --headless --ticks 600 --stats-json LEVEL`), and say why in the
     // commit: an unexplained change here is a determinism or behaviour regression.
     let pinned = [
-        ("01_water_cave.ron", "30670f3b1c5008e4"),
-        ("02_magma_cave.ron", "1018f37ddd2480c0"),
-        ("03_ice_cave.ron", "82a5e5340bcba17e"),
-        ("04_magnetic_cave.ron", "d75ddda1481037b7"),
-        ("05_powder_cave.ron", "d3162335561f7f3a"),
-        ("06_floodgates.ron", "77b5bedb9c2b7f88"),
-        ("07_magma_flow.ron", "84e34a2f396f6b6c"),
-        ("08_finale.ron", "a78471d5889db089"),
+        ("01_water_cave.ron", "9b9d42220b731d9a"),
+        ("02_magma_cave.ron", "047e64b9effc4d8d"),
+        ("03_ice_cave.ron", "424cfa7ca298b725"),
+        ("04_magnetic_cave.ron", "f7543eaf5145ccab"),
+        ("05_powder_cave.ron", "d6b65291dbcee012"),
+        ("06_floodgates.ron", "b7d264696b88859f"),
+        ("07_magma_flow.ron", "0d3a5399dc30a8e7"),
+        ("08_finale.ron", "ea935ebbb38ba783"),
     ];
     let names: Vec<&str> = pinned.iter().map(|(n, _)| *n).collect();
     assert_eq!(names, common::shipped_level_names(), "every shipped level is pinned");
@@ -174,4 +174,52 @@ fn the_replay_player_seeks_back_and_forth_onto_the_states_straight_play_reaches(
     player.toggle_pause();
     player.seek(&mut game, 1_390).unwrap();
     assert_eq!(player.advance(&mut game, 1.0), 10, "the replay ends at its last frame");
+}
+
+#[test]
+fn each_shipped_level_runs_only_its_materials_and_the_rules_among_them() {
+    let runs = |level: &str| {
+        let game = common::shipped_game(level);
+        let table = game.particles().table();
+        let rules: Vec<String> = table.reactions().iter().map(|r| r.name.clone()).collect();
+        (table.names().join(" "), rules.join(" "))
+    };
+    let want = [
+        ("01_water_cave.ron", "water ice steam interactor", ""),
+        ("02_magma_cave.ron", "water magma rock ice steam interactor", "sizzle"),
+        // The laser melts soft rock into magma, so magma is there whether declared or not.
+        ("03_ice_cave.ron", "water magma rock ice steam interactor", "sizzle"),
+        ("04_magnetic_cave.ron", "water ice magnetic_liquid toxic_gas steam interactor", "toxic"),
+        // A detonation leaves fire.
+        ("05_powder_cave.ron", "water ice steam explosive interactor fire", ""),
+        ("06_floodgates.ron", "water magma rock ice steam interactor", "sizzle"),
+        ("07_magma_flow.ron", "magma rock interactor", ""),
+        ("08_finale.ron", "water magma rock ice steam explosive interactor fire", "sizzle"),
+    ];
+    let names: Vec<&str> = want.iter().map(|(n, ..)| *n).collect();
+    assert_eq!(names, common::shipped_level_names(), "every shipped level is listed");
+    for (level, materials, rules) in want {
+        assert!(!common::shipped_level(level).file.materials.is_empty(), "{level} declares its materials");
+        assert_eq!(runs(level), (materials.to_string(), rules.to_string()), "{level}");
+    }
+}
+
+#[test]
+fn a_replay_survives_a_change_to_a_material_its_level_cannot_hold_and_no_other() {
+    let shipped = std::fs::read_to_string(common::repo_path("assets/materials.ron")).expect("the table");
+    let recolour = |name: &str| {
+        let at = shipped.find(&format!("(name: \"{name}\"")).expect("the material is in the table");
+        let colour = at + shipped[at..].find("colour: (").expect("a colour") + "colour: (".len();
+        let text = format!("{}0.5{}", &shipped[..colour], &shipped[colour + 4..]);
+        magmaflow::sim::MaterialTable::from_ron(&text, "recoloured.ron").expect("still a valid table")
+    };
+    let case = common::repo_path("tests/replays/01_fly_the_cave.replay");
+    let result = run_case(&case, &recolour("magnetic_liquid"));
+    assert!(result.passed(), "level 1 holds no magnetic liquid: {:?}", result.failures);
+    let changed =
+        magmaflow::replay::open(&case, &recolour("steam"), None, false).err().map(|e| e.to_string());
+    assert!(
+        changed.as_deref().is_some_and(|e| e.contains("the level's materials changed since recording")),
+        "level 1's water boils to steam: {changed:?}"
+    );
 }

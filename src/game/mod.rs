@@ -13,6 +13,7 @@ mod interactors;
 mod items;
 mod laser;
 mod magnets;
+mod materials;
 mod missiles;
 mod particles;
 mod pods;
@@ -44,6 +45,7 @@ pub use laser::{Beam, LASER_RANGE, MountedLaser};
 pub use magnets::{
     ELECTROMAGNET_PULL, ELECTROMAGNET_REACH, Electromagnet, MAGNET_PULL, MAGNET_RADIUS, MAGNET_REACH,
 };
+pub use materials::level_materials;
 pub use missiles::{Exploded, Launched, Launcher, MISSILE_SPEED, Missile};
 pub use particles::{Emitter, Particles};
 pub use pods::{POD_CAPACITY, POD_RADIUS, Pod, PodBurst};
@@ -115,8 +117,9 @@ pub struct ShipView {
 }
 
 impl Game {
-    /// A game on `level` with the material table `materials` (the one the level was validated
-    /// against). Each feature installs its components, messages and systems.
+    /// A game on `level`, validated against the material table `materials`; it runs with the
+    /// level's own cut of it (`level_materials`). Each feature installs its components,
+    /// messages and systems.
     pub fn new(level: &Level, materials: MaterialTable) -> Game {
         let mut world = World::new();
         world.insert_resource(TickInput::default());
@@ -125,7 +128,8 @@ impl Game {
         let mut registry = StateRegistry::default();
         registry.register::<EntityKind>();
         world.insert_resource(registry);
-        let sim = ParticleWorld::new(materials, level.walls.clone(), SimConfig::default(), PARTICLE_CAPACITY);
+        let table = level_materials(level, &materials);
+        let sim = ParticleWorld::new(table, level.walls.clone(), SimConfig::default(), PARTICLE_CAPACITY);
         world.insert_resource(Particles(sim));
         let mut schedule = new_tick_schedule();
 

@@ -7,6 +7,7 @@
 //!     name: "Water cave",
 //!     size: (1280, 720),
 //!     base: Solid,                       // start from rock and carve the cave out of it
+//!     materials: ["water"],              // what the level starts with (what it becomes is added)
 //!     walls: [
 //!         Carve(points: [(40, 40), (1240, 40), (1240, 680), (40, 680)]),
 //!         Solid(points: [(600, 300), (700, 300), (650, 420)]),
@@ -41,6 +42,10 @@ pub struct LevelFile {
     /// What the map is before the wall shapes are applied.
     #[serde(default)]
     pub base: Base,
+    /// The materials the level starts with or brings in; the table it runs with is these and
+    /// everything they can turn into (`game::level_materials`). Empty: the whole table.
+    #[serde(default)]
+    pub materials: Vec<String>,
     /// Applied in order: later shapes paint over earlier ones.
     pub walls: Vec<WallShape>,
     pub ship_start: (f32, f32),

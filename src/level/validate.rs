@@ -23,7 +23,14 @@ pub fn validate(level: &LevelFile, table: &MaterialTable, problems: &mut Problem
             format!("unsupported version {} (this build reads 1 to {LEVEL_VERSION})", level.version),
         );
     }
-    let materials = &table.names();
+    let known = table.names();
+    for (i, name) in level.materials.iter().enumerate() {
+        check_material(&format!("materials[{i}]"), name, &known, &[], problems);
+        if level.materials[..i].contains(name) {
+            problems.push(&format!("materials[{i}]"), format!("{name:?} is already declared"));
+        }
+    }
+    let declared = &level.materials;
     let (w, h) = level.size;
     for (i, side) in [w, h].into_iter().enumerate() {
         if !(MIN_SIDE..=MAX_SIDE).contains(&side) {
@@ -37,7 +44,7 @@ pub fn validate(level: &LevelFile, table: &MaterialTable, problems: &mut Problem
     check_point("ship_start", level.ship_start, map, problems);
     for (i, pool) in level.pools.iter().enumerate() {
         let path = format!("pools[{i}]");
-        check_material(&format!("{path}.material"), &pool.material, materials, problems);
+        check_material(&format!("{path}.material"), &pool.material, &known, declared, problems);
         check_shape(&format!("{path}.shape"), &pool.shape, map, problems);
         if !(pool.spacing.is_finite() && pool.spacing >= MIN_SPACING) {
             problems.push(
@@ -48,7 +55,7 @@ pub fn validate(level: &LevelFile, table: &MaterialTable, problems: &mut Problem
     }
     for (i, emitter) in level.emitters.iter().enumerate() {
         let path = format!("emitters[{i}]");
-        check_material(&format!("{path}.material"), &emitter.material, materials, problems);
+        check_material(&format!("{path}.material"), &emitter.material, &known, declared, problems);
         if table.id(&emitter.material).is_some_and(|id| table.get(id).rigid) {
             problems.push(
                 &format!("{path}.material"),
@@ -158,9 +165,13 @@ fn check_named(path: &str, what: &str, names: &[String], known: &[(String, &str)
     }
 }
 
-fn check_material(path: &str, name: &str, materials: &[String], problems: &mut Problems) {
-    if !materials.iter().any(|m| m == name) {
-        problems.push(path, format!("unknown material {name:?} (known: {})", materials.join(", ")));
+/// `name` is in the table, and among the level's `declared` materials when it declares any.
+fn check_material(path: &str, name: &str, known: &[String], declared: &[String], problems: &mut Problems) {
+    if !known.iter().any(|m| m == name) {
+        problems.push(path, format!("unknown material {name:?} (known: {})", known.join(", ")));
+    } else if !declared.is_empty() && !declared.iter().any(|m| m == name) {
+        let list = declared.join(", ");
+        problems.push(path, format!("{name:?} is not among the level's materials (declared: {list})"));
     }
 }
 

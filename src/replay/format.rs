@@ -7,7 +7,7 @@
 //! level_name "Water cave"
 //! level_file "levels/01_water_cave.ron"
 //! level_hash 5f0c2b1e9a7d3c44          xxh3 of the level file's bytes
-//! materials_hash 0d1e2f3a4b5c6d7e      xxh3 of every field of the material table
+//! materials_hash 0d1e2f3a4b5c6d7e      xxh3 of every field of the level's material table
 //! tick_hz 60
 //! settings 4 9a8b7c6d5e4f3a2b          substeps, and xxh3 of every setting that changes results
 //! r 0 0 0 0 0 0                        from frame 0 on: MOVE_X MOVE_Y AIM_X AIM_Y BUTTONS

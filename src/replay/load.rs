@@ -15,6 +15,7 @@ use crate::sim::{MaterialTable, SimConfig};
 pub struct Loaded {
     pub replay: Replay,
     pub level: Level,
+    /// The level's own materials (`game::level_materials`).
     pub materials: MaterialTable,
     /// The replay file, for messages.
     pub file: String,
@@ -69,10 +70,12 @@ pub fn open(
             h.level_hash
         ));
     }
-    if materials_hash(materials) != h.materials_hash {
+    // The level's own materials: a change to one it cannot contain does not matter.
+    let materials = crate::game::level_materials(&level, materials);
+    if materials_hash(&materials) != h.materials_hash {
         problems.push(format!(
-            "the material table changed since recording (hash {:016x}, recorded {:016x})",
-            materials_hash(materials),
+            "the level's materials changed since recording (hash {:016x}, recorded {:016x})",
+            materials_hash(&materials),
             h.materials_hash
         ));
     }
@@ -93,7 +96,7 @@ pub fn open(
             format!("{}; --force plays it anyway, without verifying", problems.join("; ")),
         ));
     }
-    Ok(Loaded { replay, level, materials: materials.clone(), file, forced: problems })
+    Ok(Loaded { replay, level, materials, file, forced: problems })
 }
 
 /// The level a replay names: as given (relative to the working directory), else beside the

@@ -22,14 +22,15 @@ pub struct Recorder {
     frames: u64,
 }
 
-/// The header of a recording of `game` on `level` with `materials`.
+/// The header of a recording of `game` on `level` with `materials` (the table the level was
+/// validated against; the header hashes the level's own cut of it, which is what it runs).
 pub fn header_for(level: &Level, materials: &MaterialTable, config: &SimConfig) -> Header {
     Header {
         game_version: env!("CARGO_PKG_VERSION").to_string(),
         level_name: level.file.name.clone(),
         level_file: level.source.clone(),
         level_hash: level.content_hash,
-        materials_hash: materials_hash(materials),
+        materials_hash: materials_hash(&crate::game::level_materials(level, materials)),
         tick_hz: crate::game::TICK_HZ,
         substeps: config.substeps,
         settings_hash: settings_hash(config),

@@ -174,6 +174,19 @@ impl MaterialTable {
         self.mass_factor[a.index() * self.len() + b.index()]
     }
 
+    /// A table of `materials` with no rules and no pair values yet (`build_matrices` and
+    /// `build_sides` fill them).
+    pub(crate) fn unbuilt(materials: Vec<Material>) -> MaterialTable {
+        MaterialTable {
+            materials,
+            reactions: Vec::new(),
+            sides: Vec::new(),
+            strength: Vec::new(),
+            conductance: Vec::new(),
+            mass_factor: Vec::new(),
+        }
+    }
+
     /// Fills the pair matrices from the per-material values and `pairs` (a, b, strength).
     pub(crate) fn build_matrices(&mut self, pairs: &[(MaterialId, MaterialId, f32)]) {
         let n = self.len();

@@ -310,14 +310,7 @@ impl MaterialTable {
                 reason: "no materials".into(),
             });
         }
-        let mut table = MaterialTable {
-            materials,
-            reactions: Vec::new(),
-            sides: Vec::new(),
-            strength: Vec::new(),
-            conductance: Vec::new(),
-            mass_factor: Vec::new(),
-        };
+        let mut table = MaterialTable::unbuilt(materials);
         let id = |section: &str, i: usize, field: &str, name: &str, t: &MaterialTable| {
             t.id(name).ok_or_else(|| loc.error(section, i, name, field, "unknown material".into()))
         };
