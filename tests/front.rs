@@ -11,8 +11,9 @@ use common::{materials, repo_path};
 use magmaflow::front::{
     Campaign, DataDir, Progress, Screen, Settings, Shell, ShellOptions, load_or_default, save,
 };
-use magmaflow::game::Game;
+use magmaflow::game::{Game, LevelResult, Outcome};
 use magmaflow::input::{InputFrame, button};
+use magmaflow::level::EntitySpec;
 use winit::keyboard::KeyCode;
 
 const HOP: &str = "tests/levels/campaign/campaign.ron";
@@ -316,6 +317,44 @@ fn the_shipped_campaign_lists_every_shipped_level_in_order() {
     let keys: Vec<String> = campaign.stages.iter().map(|s| format!("{}.ron", s.key)).collect();
     assert_eq!(keys, common::shipped_level_names());
     assert_eq!(campaign.stages[0].gems, 0, "the first level is always open");
+}
+
+/// A completed run of `stage` holding `gems` of its gems.
+fn completed(stage: &magmaflow::front::Stage, gems: u32) -> LevelResult {
+    let total = stage.level.file.entities.iter().filter(|e| matches!(e, EntitySpec::Gem { .. })).count();
+    let survivors = stage.level.file.entities.iter().filter(|e| matches!(e, EntitySpec::Survivor { .. }));
+    let n = survivors.count() as u32;
+    LevelResult {
+        outcome: Outcome::Completed,
+        survivors: n,
+        rescued: n,
+        lost: 0,
+        ships_lost: 0,
+        gems,
+        gems_total: total as u32,
+        enemies_destroyed: 0,
+        score: 1000 * n,
+        time: 60.0,
+    }
+}
+
+#[test]
+fn the_shipped_campaign_opens_level_by_level_for_a_player_who_finds_the_gems() {
+    let campaign = campaign(magmaflow::front::DEFAULT_CAMPAIGN);
+    let (mut all_gems, mut no_gems) = (Progress::default(), Progress::default());
+    for (i, stage) in campaign.stages.iter().enumerate() {
+        assert!(campaign.unlocked(i, &all_gems), "{} opens after the levels before it", stage.key);
+        let later = campaign.stages.iter().enumerate().skip(i + 1);
+        assert!(later.clone().all(|(j, _)| !campaign.unlocked(j, &all_gems)), "only in order");
+        // The gems a stage asks for are a gate: without them it stays shut.
+        let gated = stage.gems > 0;
+        assert_eq!(campaign.unlocked(i, &no_gems), !gated && (i == 0 || campaign.unlocked(i - 1, &no_gems)));
+        let gems = completed(stage, 0).gems_total;
+        assert!(gems > 0, "{} hides a gem", stage.key);
+        all_gems.record(&stage.key, &completed(stage, gems));
+        no_gems.record(&stage.key, &completed(stage, 0));
+    }
+    assert_eq!(all_gems.gems(), 9, "the campaign's gems");
 }
 
 #[test]

@@ -1,20 +1,28 @@
 //! `magmaflow bench game`: each shipped level stepped headless for 1,200 ticks by a pilot that
 //! circles and fires, at each thread count: ms per tick (median and 95th percentile), split
 //! into the particle step, the field updates (walls broken, melted or opened) and the game's
-//! other systems (interactor writeback, rules, missiles).
+//! other systems (interactor writeback, rules, missiles). Then each level's busiest stretch:
+//! the longest corpus replay of it (`tests/replays/`) is played to find the tick with the most
+//! particles awake, and the 120 ticks around it are timed.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use serde::Serialize;
 
 use magmaflow::game::Game;
+use magmaflow::input::InputFrame;
 use magmaflow::level::Level;
+use magmaflow::replay::read_replay;
 use magmaflow::sim::MaterialTable;
 
 use super::bench_replay::pilot;
 
 const TICKS: u64 = 1_200;
+/// Ticks timed around the busiest one.
+const STRETCH: usize = 120;
+/// Where the corpus replays are.
+const CORPUS: &str = "tests/replays";
 
 #[derive(Serialize)]
 pub struct GameBenchRow {
@@ -32,6 +40,19 @@ pub struct GameBenchRow {
     /// The systems' share of the summed tick time, %.
     pub systems_percent: f64,
     pub particles_at_end: usize,
+    /// The busiest stretch of the level's longest corpus replay, if it has one.
+    pub busiest: Option<Busiest>,
+}
+
+#[derive(Clone, Serialize)]
+pub struct Busiest {
+    pub replay: String,
+    /// The tick with the most particles awake, and how many.
+    pub tick: usize,
+    pub awake: usize,
+    /// Ms per tick over the stretch around it.
+    pub tick_ms_median: f64,
+    pub tick_ms_p95: f64,
 }
 
 pub fn run(
@@ -42,9 +63,13 @@ pub fn run(
     let mut rows = Vec::new();
     for path in levels {
         let level = Level::load(path, table).map_err(|e| e.to_string())?;
+        let replay = longest_replay(&level)?;
         for &t in threads {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build().map_err(|e| e.to_string())?;
-            rows.push(pool.install(|| measure(&level, table, t)));
+            let mut row = pool.install(|| measure(&level, table, t));
+            row.busiest =
+                replay.as_ref().map(|(name, inputs)| pool.install(|| busiest(&level, table, name, inputs)));
+            rows.push(row);
         }
     }
     Ok(rows)
@@ -77,6 +102,56 @@ fn measure(level: &Level, table: &MaterialTable, threads: usize) -> GameBenchRow
         systems_ms_median: quantile(&systems, 0.5),
         systems_percent: share(&systems),
         particles_at_end: game.particles().len(),
+        busiest: None,
+    }
+}
+
+/// The longest corpus replay recorded on `level`: its name and inputs.
+fn longest_replay(level: &Level) -> Result<Option<(String, Vec<InputFrame>)>, String> {
+    let Ok(dir) = std::fs::read_dir(CORPUS) else { return Ok(None) };
+    let mut best: Option<(String, Vec<InputFrame>)> = None;
+    let mut paths: Vec<PathBuf> = dir.filter_map(|e| Some(e.ok()?.path())).collect();
+    paths.sort();
+    for path in paths.iter().filter(|p| p.extension().is_some_and(|x| x == "replay")) {
+        let replay = read_replay(path).map_err(|e| e.to_string())?;
+        if Path::new(&replay.header.level_file) != Path::new(&level.source) {
+            continue;
+        }
+        let inputs = replay.inputs();
+        if best.as_ref().is_none_or(|(_, b)| inputs.len() > b.len()) {
+            best = Some((path.display().to_string(), inputs));
+        }
+    }
+    Ok(best)
+}
+
+/// Plays `inputs` once to find the tick with the most particles awake, then again timing the
+/// ticks around it.
+fn busiest(level: &Level, table: &MaterialTable, replay: &str, inputs: &[InputFrame]) -> Busiest {
+    let mut game = Game::new(level, table.clone());
+    let mut awake = Vec::with_capacity(inputs.len());
+    for &input in inputs {
+        game.step(input);
+        awake.push(game.particles().len() - game.particles().sleepers());
+    }
+    let (tick, most) =
+        awake.iter().enumerate().max_by_key(|(i, a)| (**a, usize::MAX - i)).map_or((0, 0), |(i, a)| (i, *a));
+    let from = (tick + 1).saturating_sub(STRETCH / 2).min(inputs.len().saturating_sub(STRETCH));
+    let mut game = Game::new(level, table.clone());
+    let mut times = Vec::with_capacity(STRETCH);
+    for (f, &input) in inputs.iter().enumerate().take(from + STRETCH) {
+        let start = Instant::now();
+        game.step(input);
+        if f >= from {
+            times.push(start.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    Busiest {
+        replay: replay.to_string(),
+        tick: tick + 1,
+        awake: most,
+        tick_ms_median: quantile(&times, 0.5),
+        tick_ms_p95: quantile(&times, 0.95),
     }
 }
 
@@ -88,11 +163,11 @@ fn quantile(xs: &[f64], q: f64) -> f64 {
 
 pub fn markdown(rows: &[GameBenchRow]) -> String {
     let mut s = String::from(
-        "| level | threads | tick ms (median) | tick ms (p95) | particle step ms | field ms (mean) | field % | other systems ms | other systems % | particles |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "| level | threads | tick ms (median) | tick ms (p95) | particle step ms | field ms (mean) | field % | other systems ms | other systems % | particles | busiest tick (awake) | busiest ms (median) | busiest ms (p95) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         s += &format!(
-            "| {} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.1} | {:.3} | {:.1} | {} |\n",
+            "| {} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.1} | {:.3} | {:.1} | {} | {} |\n",
             r.level,
             r.threads,
             r.tick_ms_median,
@@ -102,7 +177,11 @@ pub fn markdown(rows: &[GameBenchRow]) -> String {
             r.field_percent,
             r.systems_ms_median,
             r.systems_percent,
-            r.particles_at_end
+            r.particles_at_end,
+            r.busiest.as_ref().map_or("- | - | -".to_string(), |b| format!(
+                "{} ({}) | {:.2} | {:.2}",
+                b.tick, b.awake, b.tick_ms_median, b.tick_ms_p95
+            ))
         );
     }
     s
