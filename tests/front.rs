@@ -112,7 +112,7 @@ fn completing_the_first_level_opens_the_second_and_keeps_its_best() {
     let view = shell.view();
     assert_eq!(view.focus, 0, "the level select opens on the last open level");
     assert_eq!((view.items[0].1, view.items[1].1), (true, false), "only the first level is open: {view:?}");
-    assert!(view.items[1].0.contains("locked: complete Hop and hold 1 gems (you have 0)"), "{view:?}");
+    assert!(view.items[1].0.contains("locked: complete Hop and hold 1 gem (you have 0)"), "{view:?}");
 
     down(&mut shell, 1);
     confirm(&mut shell);
@@ -368,4 +368,32 @@ fn a_campaign_naming_a_missing_level_is_reported_at_its_field() {
     std::fs::write(&path, "(levels: [], extra: 1)").unwrap();
     let err = Campaign::load(&path, &materials()).err().expect("an unknown field is an error").to_string();
     assert!(err.contains(":1:14:") && err.contains("extra"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_level_played_on_its_own_offers_no_empty_level_select_and_keeps_its_game_on_screen() {
+    let data = data_dir("alone");
+    let options = ShellOptions {
+        materials: materials(),
+        campaign: Campaign { stages: Vec::new() },
+        data: Some(data.clone()),
+        record: None,
+    };
+    let (mut shell, _) = Shell::new(options);
+    let level = campaign(HOP).stages[0].level.clone();
+    shell.play(level, None);
+    press(&mut shell, button::PAUSE);
+    let labels = |shell: &Shell| shell.view().items.into_iter().map(|(l, _)| l).collect::<Vec<_>>();
+    assert_eq!(labels(&shell), ["Resume", "Restart the level", "Quit"]);
+    press(&mut shell, button::PAUSE);
+    fly_the_hop(&mut shell);
+    assert_eq!(shell.screen(), Screen::Ended);
+    assert_eq!(labels(&shell), ["Retry", "Save the replay", "Quit"]);
+    press(&mut shell, button::LASER);
+    assert_eq!(shell.screen(), Screen::Ended, "back (B) has nowhere to go");
+    assert!(shell.game_mut().is_some(), "the level stays on screen behind the menu");
+    down(&mut shell, 2);
+    confirm(&mut shell);
+    assert!(shell.quit_requested());
 }

@@ -351,7 +351,8 @@ impl Shell {
         match self.screen {
             Screen::LevelSelect | Screen::Settings => self.enter(Screen::Title, 0),
             Screen::Paused => self.act(Action::Resume),
-            Screen::Ended => self.act(Action::LevelSelect),
+            Screen::Ended if self.has_level_select() => self.act(Action::LevelSelect),
+            Screen::Ended => {}
             Screen::Title | Screen::Playing => {}
         }
     }

@@ -25,12 +25,15 @@ impl Shell {
                 items
             }
             Screen::Settings => self.settings_items(),
-            Screen::Paused => vec![
-                Item::new("Resume", Action::Resume),
-                Item::new("Restart the level", Action::Restart),
-                Item::new("Level select", Action::LevelSelect),
-                Item::new("Quit", Action::Quit),
-            ],
+            Screen::Paused => {
+                let mut items = vec![
+                    Item::new("Resume", Action::Resume),
+                    Item::new("Restart the level", Action::Restart),
+                ];
+                items.extend(self.has_level_select().then(|| Item::new("Level select", Action::LevelSelect)));
+                items.push(Item::new("Quit", Action::Quit));
+                items
+            }
             Screen::Ended => self.end_items(),
             Screen::Playing => Vec::new(),
         }
@@ -68,8 +71,18 @@ impl Shell {
         let saved = run.is_some_and(|r| r.saved.is_some());
         let label = if saved { "Replay saved" } else { "Save the replay" };
         items.push(Item { label: label.into(), enabled: can_save, action: Action::SaveReplay });
-        items.push(Item::new("Level select", Action::LevelSelect));
+        // A level played on its own, with no campaign to choose from, ends by quitting.
+        items.push(match self.has_level_select() {
+            true => Item::new("Level select", Action::LevelSelect),
+            false => Item::new("Quit", Action::Quit),
+        });
         items
+    }
+
+    /// Whether there is a campaign to choose a level from (a level named on the command line
+    /// is played on its own when the campaign file is missing).
+    pub(super) fn has_level_select(&self) -> bool {
+        !self.campaign.stages.is_empty()
     }
 
     fn stage_label(&self, i: usize) -> String {
@@ -94,7 +107,8 @@ impl Shell {
         }
         let gems = self.campaign.stages[i].gems;
         if self.progress.gems() < gems {
-            needs.push(format!("hold {gems} gems (you have {})", self.progress.gems()));
+            let plural = if gems == 1 { "" } else { "s" };
+            needs.push(format!("hold {gems} gem{plural} (you have {})", self.progress.gems()));
         }
         needs.join(" and ")
     }
