@@ -2,11 +2,12 @@
 //! PixelJunk Shooter's fluid and particle physics.
 //!
 //! Dependencies point one way: `app`/`main` → `front` → `game`, `render`, `input`, `audio` → `sim`,
-//! `field`, `level`; `field` imports nothing of the project.
+//! `field`, `level`; `field` and `files` import nothing of the project.
 
 pub mod app;
 pub mod audio;
 pub mod field;
+pub mod files;
 pub mod front;
 pub mod game;
 pub mod input;

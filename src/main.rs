@@ -26,6 +26,10 @@ const DEFAULT_LEVEL: &str = "levels/01_water_cave.ron";
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// The material table to use (validated like a level); default `assets/materials.ron` where
+    /// it is, else the copy built in.
+    #[arg(long, global = true, value_name = "FILE")]
+    materials: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -81,35 +85,39 @@ enum Command {
         size: String,
     },
     /// Run the named benchmark scenes and print speed against error (reported, never asserted).
-    Bench {
-        what: BenchTarget,
-        /// Print one JSON array of row objects instead of the tables.
-        #[arg(long)]
-        json: bool,
-        /// Frames (render) to time per scene after a warm-up.
-        #[arg(long, default_value_t = 10)]
-        frames: u32,
-        /// A short run: the smallest size, two threads, no accuracy sweep.
-        #[arg(long)]
-        quick: bool,
-        /// Thread counts to run (sim and field), e.g. `--threads 1` or `--threads 1,2`;
-        /// default 1,2 (`--quick`: 2).
-        #[arg(long, value_delimiter = ',')]
-        threads: Option<Vec<usize>>,
-        /// Particle counts of the dam break and the column (sim), e.g. `--particles 131072`;
-        /// default 32768,131072 (`--quick`: 32768).
-        #[arg(long, value_delimiter = ',')]
-        particles: Option<Vec<usize>>,
-        /// Only these scenes (sim), e.g. `--scenes small_level,lake`: dam_break, column,
-        /// mixing, small_level, heat, reacting, lake, tanks (default all; `--quick`: the first
-        /// five).
-        #[arg(long, value_delimiter = ',')]
-        scenes: Option<Vec<String>>,
-    },
+    Bench(BenchArgs),
     /// Open the stage editor.
     Edit { level: Option<PathBuf> },
     /// Validate a level file; prints `file:line:col: field.path: reason` and exits 2 when bad.
     CheckLevel { file: PathBuf },
+}
+
+/// `magmaflow bench`'s arguments.
+#[derive(clap::Args)]
+struct BenchArgs {
+    what: BenchTarget,
+    /// Print one JSON array of row objects instead of the tables.
+    #[arg(long)]
+    json: bool,
+    /// Frames (render) to time per scene after a warm-up.
+    #[arg(long, default_value_t = 10)]
+    frames: u32,
+    /// A short run: the smallest size, two threads, no accuracy sweep.
+    #[arg(long)]
+    quick: bool,
+    /// Thread counts to run (sim and field), e.g. `--threads 1` or `--threads 1,2`;
+    /// default 1,2 (`--quick`: 2).
+    #[arg(long, value_delimiter = ',')]
+    threads: Option<Vec<usize>>,
+    /// Particle counts of the dam break and the column (sim), e.g. `--particles 131072`;
+    /// default 32768,131072 (`--quick`: 32768).
+    #[arg(long, value_delimiter = ',')]
+    particles: Option<Vec<usize>>,
+    /// Only these scenes (sim), e.g. `--scenes small_level,lake`: dam_break, column,
+    /// mixing, small_level, heat, reacting, lake, tanks (default all; `--quick`: the first
+    /// five).
+    #[arg(long, value_delimiter = ',')]
+    scenes: Option<Vec<String>>,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -129,7 +137,9 @@ enum BenchTarget {
 
 fn main() -> ExitCode {
     init_logging();
-    match Cli::parse().command {
+    let cli = Cli::parse();
+    let materials = Materials(cli.materials);
+    match cli.command {
         Command::Play {
             level,
             headless,
@@ -148,14 +158,14 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 };
                 let opts = WindowOptions { max_frames: frames, screenshot, inputs };
-                return play_window(level.as_deref(), &campaign, opts, record);
+                return play_window(level.as_deref(), &campaign, opts, record, &materials);
             }
             let path = level.unwrap_or_else(|| PathBuf::from(DEFAULT_LEVEL));
-            let Some((level, table)) = load_level(&path) else { return ExitCode::from(2) };
+            let Some((level, table)) = materials.level(&path) else { return ExitCode::from(2) };
             let opts = cli::play::HeadlessOpts { ticks, inputs, record, stats_json, trace, every };
             cli::play::run(&level, table, opts)
         }
-        Command::CheckLevel { file } => match load_level(&file) {
+        Command::CheckLevel { file } => match materials.level(&file) {
             Some((level, table)) => {
                 let goal = if level.file.is_sandbox() { "; format 1: a sandbox with no goal" } else { "" };
                 let runs = magmaflow::game::level_materials(&level, &table).names().join(", ");
@@ -170,17 +180,15 @@ fn main() -> ExitCode {
             }
             None => ExitCode::from(2),
         },
-        Command::Replay(args) => match materials() {
+        Command::Replay(args) => match materials.load() {
             Some(table) => cli::replay::run(args, table),
             None => ExitCode::from(2),
         },
         Command::RenderFrame { level, ticks, out, size } => {
-            let Some((level, table)) = load_level(&level) else { return ExitCode::from(2) };
+            let Some((level, table)) = materials.level(&level) else { return ExitCode::from(2) };
             render_frame(&level, table, ticks, &out, &size)
         }
-        Command::Bench { what, json, frames, quick, threads, particles, scenes } => {
-            bench(what, json, frames, quick, threads, particles, scenes)
-        }
+        Command::Bench(args) => bench(args, &materials),
         Command::Edit { .. } => not_yet("edit"),
     }
 }
@@ -190,45 +198,48 @@ fn not_yet(what: &str) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// Logging to stderr through `env_logger`: the project's information and every library's
+/// warnings (wgpu, winit, gilrs, kira) by default; `RUST_LOG` chooses otherwise.
 fn init_logging() {
-    struct Stderr;
-    impl log::Log for Stderr {
-        fn enabled(&self, m: &log::Metadata) -> bool {
-            m.level() <= log::Level::Info && m.target().starts_with("magmaflow")
-        }
-        fn log(&self, r: &log::Record) {
-            if self.enabled(r.metadata()) {
-                eprintln!("[{}] {}", r.level(), r.args());
+    use std::io::Write;
+    let env = env_logger::Env::default().default_filter_or("warn,magmaflow=info");
+    env_logger::Builder::from_env(env)
+        .format(|buf, r| match r.target().starts_with("magmaflow") {
+            true => writeln!(buf, "[{}] {}", r.level(), r.args()),
+            false => writeln!(buf, "[{} {}] {}", r.level(), r.target(), r.args()),
+        })
+        .init();
+}
+
+/// Where the material table comes from: `--materials FILE`, else `assets/materials.ron` in
+/// the working folder (a player tunes a material there without a rebuild), else the copy built
+/// in (the same file, validated by a test).
+struct Materials(Option<PathBuf>);
+
+impl Materials {
+    const FILE: &str = "assets/materials.ron";
+
+    /// The table, or `None` after printing why it does not load.
+    fn load(&self) -> Option<MaterialTable> {
+        let file =
+            self.0.clone().or_else(|| Path::new(Self::FILE).is_file().then(|| PathBuf::from(Self::FILE)));
+        let table = match file {
+            Some(path) => MaterialTable::load(path),
+            None => MaterialTable::shipped(),
+        };
+        table.map_err(|e| eprintln!("{e}")).ok()
+    }
+
+    /// Loads and validates a level against the table, printing every problem; `None` when
+    /// either is bad.
+    fn level(&self, path: &Path) -> Option<(Level, MaterialTable)> {
+        let table = self.load()?;
+        match Level::load(path, &table) {
+            Ok(level) => Some((level, table)),
+            Err(errors) => {
+                eprintln!("{errors}");
+                None
             }
-        }
-        fn flush(&self) {}
-    }
-    static LOGGER: Stderr = Stderr;
-    if log::set_logger(&LOGGER).is_ok() {
-        log::set_max_level(log::LevelFilter::Info);
-    }
-}
-
-/// The shipped material table (`assets/materials.ron`, compiled in and validated by a test).
-fn materials() -> Option<MaterialTable> {
-    match MaterialTable::shipped() {
-        Ok(table) => Some(table),
-        Err(e) => {
-            eprintln!("{e}");
-            None
-        }
-    }
-}
-
-/// Loads and validates a level against the material table, printing every problem; `None`
-/// when it is bad.
-fn load_level(path: &Path) -> Option<(Level, MaterialTable)> {
-    let table = materials()?;
-    match Level::load(path, &table) {
-        Ok(level) => Some((level, table)),
-        Err(errors) => {
-            eprintln!("{errors}");
-            None
         }
     }
 }
@@ -286,15 +297,8 @@ fn render_frame(level: &Level, table: MaterialTable, ticks: u64, out: &Path, siz
     }
 }
 
-fn bench(
-    what: BenchTarget,
-    json: bool,
-    frames: u32,
-    quick: bool,
-    threads: Option<Vec<usize>>,
-    particles: Option<Vec<usize>>,
-    scenes: Option<Vec<String>>,
-) -> ExitCode {
+fn bench(args: BenchArgs, materials: &Materials) -> ExitCode {
+    let BenchArgs { what, json, frames, quick, threads, particles, scenes } = args;
     let threads = threads.unwrap_or(if quick { vec![2] } else { vec![1, 2] });
     let printed = match what {
         BenchTarget::Sim => {
@@ -334,16 +338,19 @@ fn bench(
                 ))
             }
         }
-        BenchTarget::Game => shipped_levels().and_then(|levels| {
-            let table = materials().ok_or("the material table does not load")?;
-            let rows = cli::bench_game::run(&levels, &table, &threads)?;
-            report(&rows, json, || cli::bench_game::markdown(&rows))
-        }),
-        BenchTarget::Replay => shipped_levels().and_then(|levels| {
-            let table = materials().ok_or("the material table does not load")?;
-            let rows = cli::bench_replay::run(&levels, &table, &threads)?;
-            report(&rows, json, || cli::bench_replay::markdown(&rows))
-        }),
+        BenchTarget::Game | BenchTarget::Replay => {
+            let Some(table) = materials.load() else { return ExitCode::from(2) };
+            shipped_levels().and_then(|levels| match what {
+                BenchTarget::Game => {
+                    let rows = cli::bench_game::run(&levels, &table, &threads)?;
+                    report(&rows, json, || cli::bench_game::markdown(&rows))
+                }
+                _ => {
+                    let rows = cli::bench_replay::run(&levels, &table, &threads)?;
+                    report(&rows, json, || cli::bench_replay::markdown(&rows))
+                }
+            })
+        }
         BenchTarget::Render => magmaflow::render::bench::run(frames, &magmaflow::render::bench::SIZES)
             .map_err(|e| e.to_string())
             .and_then(|rows| {
@@ -414,8 +421,9 @@ fn play_window(
     campaign: &Path,
     opts: WindowOptions,
     record: Option<PathBuf>,
+    materials: &Materials,
 ) -> ExitCode {
-    let Some(materials) = materials() else { return ExitCode::from(2) };
+    let Some(materials) = materials.load() else { return ExitCode::from(2) };
     let campaign = match Campaign::load(campaign, &materials) {
         Ok(c) => c,
         Err(_) if level.is_some() && !campaign.exists() => Campaign { stages: Vec::new() },

@@ -6,12 +6,17 @@ use std::path::Path;
 use std::process::Command;
 
 /// Every rule of src/level/validate.rs has its file here.
-const RULES: [&str; 12] = [
+const RULES: [&str; 17] = [
     "version",
     "size",
     "unknown_material",
     "undeclared_material",
     "declared_twice",
+    "emitter_speed",
+    "long_name",
+    "pool_particles",
+    "pool_lattice",
+    "wall_cover",
     "short_polygon",
     "ship_in_rock",
     "spacing",

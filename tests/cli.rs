@@ -146,6 +146,24 @@ fn render_frame_writes_a_png_of_the_level() {
     colours.sort();
     colours.dedup();
     assert!(colours.len() > 500, "only {} distinct colours", colours.len());
+    // RUST_LOG reaches the libraries' logs (here wgpu's), each line naming its source.
+    let logged = Command::new(env!("CARGO_BIN_EXE_magmaflow"))
+        .args([
+            "render-frame",
+            "levels/01_water_cave.ron",
+            "--ticks",
+            "1",
+            "--out",
+            &out_arg,
+            "--size",
+            "64x36",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("RUST_LOG", "wgpu_core=debug")
+        .output()
+        .expect("the magmaflow binary runs");
+    assert!(stderr(&logged).contains("[DEBUG wgpu_core::"), "{}", stderr(&logged));
+    assert!(!stderr(&logged).contains("[INFO] graphics adapter"), "RUST_LOG chooses: {}", stderr(&logged));
     let bad = magmaflow(&["render-frame", "levels/02_magma_cave.ron", "--out", &out_arg, "--size", "wide"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("WIDTHxHEIGHT"));
@@ -429,4 +447,46 @@ fn check_level_names_format_2s_impossible_goals_and_calls_format_1_a_sandbox() {
         assert_eq!(out.status.code(), Some(2), "{name}: {}", stdout(&out));
         assert!(stderr(&out).contains(&format!("{path}{want}")), "{name}: {}", stderr(&out));
     }
+}
+
+#[test]
+fn every_subcommand_takes_a_material_table_validated_like_a_level() {
+    let shipped = std::fs::read_to_string(common::repo_path("assets/materials.ron")).unwrap();
+    // A tuned table loads: the level checks against it and plays with it.
+    let tuned = write_level(
+        "tuned.ron",
+        &shipped
+            .replace("mass: 1.5,\n         wall_friction: 0.15", "mass: 1.5,\n         wall_friction: 0.25"),
+    );
+    assert_ne!(std::fs::read_to_string(&tuned).unwrap(), shipped, "the magma was tuned");
+    let out = magmaflow(&["check-level", "levels/02_magma_cave.ron", "--materials", &tuned]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let out =
+        magmaflow(&["play", "--headless", "--ticks", "2", "--materials", &tuned, "levels/02_magma_cave.ron"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    // A replay on a level whose magma changed no longer verifies; one on a level without magma
+    // still does.
+    let verify = |case: &str| magmaflow(&["replay", "--materials", &tuned, "--headless", "--verify", case]);
+    let out = verify("tests/replays/02_magma_meets_water.replay");
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("the level's materials changed since recording"), "{}", stderr(&out));
+    let out = verify("tests/replays/01_fly_the_cave.replay");
+    assert!(out.status.success(), "{}", stderr(&out));
+    // A bad table is reported at its file, line, material and field, exit 2, on each command.
+    let bad = write_level("bad_materials.ron", &shipped.replacen("radius: 2.0", "radius: -2.0", 1));
+    let want = format!("{bad}:6: material `water`, field `radius`:");
+    for args in [
+        vec!["check-level", "levels/01_water_cave.ron"],
+        vec!["play", "--headless", "--ticks", "1", "levels/01_water_cave.ron"],
+        vec!["replay", "--headless", "tests/replays/01_fly_the_cave.replay"],
+        vec!["render-frame", "levels/01_water_cave.ron", "--out", "/nonexistent/x.png"],
+        vec!["bench", "game"],
+    ] {
+        let out = magmaflow(&[&args[..], &["--materials", &bad]].concat());
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).starts_with(&want), "{args:?}: {}", stderr(&out));
+    }
+    let out = magmaflow(&["check-level", "levels/01_water_cave.ron", "--materials", "/nonexistent/m.ron"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).starts_with("/nonexistent/m.ron: cannot read"), "{}", stderr(&out));
 }

@@ -18,59 +18,6 @@ fn shipped_replay() -> String {
         .expect("the corpus is there")
 }
 
-/// One mutation of a text: a byte flipped, the text cut, a line duplicated or deleted, or a
-/// number replaced by an extreme.
-fn mutate(text: &str, kind: u8, at: usize, extreme: usize) -> String {
-    let mut bytes = text.as_bytes().to_vec();
-    let lines: Vec<&str> = text.lines().collect();
-    let line = at % lines.len().max(1);
-    let extremes = [
-        "0",
-        "-1",
-        "-129",
-        "128",
-        "65536",
-        "18446744073709551616",
-        "99999999999999999999",
-        "NaN",
-        "1e40",
-        "",
-    ];
-    match kind % 5 {
-        0 if !bytes.is_empty() => {
-            let i = at % bytes.len();
-            bytes[i] ^= 1 << (extreme % 8);
-            String::from_utf8_lossy(&bytes).into_owned()
-        }
-        1 => String::from_utf8_lossy(&bytes[..at % (bytes.len() + 1)]).into_owned(),
-        2 => lines
-            .iter()
-            .enumerate()
-            .flat_map(|(i, l)| if i == line { vec![*l, *l] } else { vec![*l] })
-            .collect::<Vec<_>>()
-            .join("\n"),
-        3 => lines
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| *i != line)
-            .map(|(_, l)| *l)
-            .collect::<Vec<_>>()
-            .join("\n"),
-        _ => {
-            let mut words: Vec<String> =
-                lines.get(line).map_or(vec![], |l| l.split(' ').map(str::to_string).collect());
-            if let Some(w) = words.iter_mut().rev().find(|w| w.parse::<i64>().is_ok()) {
-                *w = extremes[extreme % extremes.len()].to_string();
-            }
-            let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
-            if line < out.len() {
-                out[line] = words.join(" ");
-            }
-            out.join("\n")
-        }
-    }
-}
-
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
@@ -83,7 +30,7 @@ proptest! {
 
     #[test]
     fn a_mutated_replay_is_a_replay_or_an_error_naming_the_file(kind in 0u8..5, at in 0usize..4000, extreme in 0usize..100) {
-        let text = mutate(&shipped_replay(), kind, at, extreme);
+        let text = common::mutate(&shipped_replay(), kind, at, extreme);
         match Replay::parse(&text, "m.replay") {
             Ok(r) => prop_assert!(r.frames() <= magmaflow::replay::format::MAX_FRAMES),
             Err(e) => prop_assert!(e.to_string().starts_with("m.replay"), "{e}"),
@@ -93,12 +40,12 @@ proptest! {
     #[test]
     fn mutated_scripts_and_expectations_are_read_or_refused(kind in 0u8..5, at in 0usize..2000, extreme in 0usize..100) {
         let script = std::fs::read_to_string(common::repo_path("tests/replays/01_fly_the_cave.inputs.ron")).unwrap();
-        if let Ok(frames) = parse_script(&mutate(&script, kind, at, extreme), "m.ron") {
+        if let Ok(frames) = parse_script(&common::mutate(&script, kind, at, extreme), "m.ron") {
             prop_assert!(frames.len() as u64 <= magmaflow::replay::format::MAX_FRAMES);
         }
         let expect = std::fs::read_to_string(common::repo_path("tests/replays/01_fly_the_cave.expect.ron")).unwrap();
         let path = std::env::temp_dir().join(format!("magmaflow-hostile-{}.expect.ron", std::process::id()));
-        std::fs::write(&path, mutate(&expect, kind, at, extreme)).unwrap();
+        std::fs::write(&path, common::mutate(&expect, kind, at, extreme)).unwrap();
         let _ = read_expectations(&path);
     }
 }

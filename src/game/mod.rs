@@ -70,6 +70,8 @@ use state::GameState as Snapshot;
 
 /// Particles a level may hold at once: the talk's 32,768 with room for emitters and reactions.
 pub const PARTICLE_CAPACITY: usize = 65_536;
+// A level's pools always fit.
+const _: () = assert!(crate::level::MAX_POOL_PARTICLES <= PARTICLE_CAPACITY);
 pub struct Game {
     world: World,
     schedule: Schedule,

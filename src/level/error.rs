@@ -43,6 +43,18 @@ impl LevelErrors {
     /// The one problem of a file that cannot be read, placed at its start.
     pub fn unreadable(file: &str, e: &std::io::Error) -> LevelErrors {
         let reason = format!("cannot read: {e}");
+        LevelErrors::whole(file, reason)
+    }
+
+    /// A file over `MAX_LEVEL_BYTES`, refused before it is read.
+    pub fn too_large(file: &str, bytes: u64) -> LevelErrors {
+        LevelErrors::whole(
+            file,
+            format!("{bytes} bytes, larger than the {} a level may be", super::MAX_LEVEL_BYTES),
+        )
+    }
+
+    fn whole(file: &str, reason: String) -> LevelErrors {
         LevelErrors(vec![LevelError { file: file.to_string(), line: 1, col: 1, path: String::new(), reason }])
     }
 }

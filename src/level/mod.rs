@@ -2,6 +2,7 @@
 //! and rasterising vector walls into the wall bitmap. A level knows nothing of the game.
 
 mod error;
+mod limits;
 mod locate;
 mod raster;
 mod schema;
@@ -10,6 +11,7 @@ mod validate;
 use std::path::Path;
 
 pub use error::{LevelError, LevelErrors, Problems};
+pub use limits::*;
 pub use locate::{Locations, TextPos, locate};
 pub use raster::{lattice_points, rasterise_soft_rock, rasterise_walls};
 pub use schema::{Base, Emitter, EntitySpec, LEVEL_VERSION, LevelFile, Pool, Shape, SuitKind, WallShape};
@@ -33,6 +35,9 @@ pub struct Level {
 impl Level {
     /// Parses and validates `text` against the material table; `source` names it in errors.
     pub fn parse(text: &str, source: &str, materials: &MaterialTable) -> Result<Level, LevelErrors> {
+        if text.len() as u64 > MAX_LEVEL_BYTES {
+            return Err(LevelErrors::too_large(source, text.len() as u64));
+        }
         let locations = locate(text);
         let mut problems = Problems::new(source, &locations);
         let file: LevelFile = match ron::Options::default().from_str(text) {
@@ -44,6 +49,11 @@ impl Level {
             }
         };
         validate::validate(&file, materials, &mut problems);
+        if problems.is_empty() {
+            // Only once every shape and spacing is valid: these bound what is allocated next.
+            limits::check_wall_cover(&file, &mut problems);
+            limits::check_pool_lattice(&file, &mut problems);
+        }
         if !problems.is_empty() {
             return Err(problems.fail());
         }
@@ -56,6 +66,7 @@ impl Level {
         };
         validate::check_ship_start(&file, &walls, &mut problems);
         validate::check_entities_in_open_space(&file, &walls, &mut problems);
+        limits::check_pool_particles(&file, &walls, &mut problems);
         problems.into_result()?;
         let content_hash = xxhash_rust::xxh3::xxh3_64(text.as_bytes());
         Ok(Level { file, walls, soft, content_hash, source: source.to_string() })
@@ -64,7 +75,7 @@ impl Level {
     /// Reads and parses a level file.
     pub fn load(path: &Path, materials: &MaterialTable) -> Result<Level, LevelErrors> {
         let source = path.display().to_string();
-        match std::fs::read_to_string(path) {
+        match crate::files::read_bounded(path, MAX_LEVEL_BYTES) {
             Ok(text) => Level::parse(&text, &source, materials),
             Err(e) => Err(LevelErrors::unreadable(&source, &e)),
         }

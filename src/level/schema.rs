@@ -145,6 +145,22 @@ impl EntitySpec {
             | EntitySpec::Laser { pos, .. } => *pos,
         }
     }
+
+    /// The names it gives or refers to, each with its field (`name`, `gates[0]`, …).
+    pub fn names(&self) -> Vec<(String, &str)> {
+        match self {
+            EntitySpec::Switch { gates, vents, magnets, .. } => {
+                [("gates", gates), ("vents", vents), ("magnets", magnets)]
+                    .into_iter()
+                    .flat_map(|(field, names)| {
+                        names.iter().enumerate().map(move |(i, n)| (format!("{field}[{i}]"), n.as_str()))
+                    })
+                    .collect()
+            }
+            EntitySpec::Magnet { name: Some(name), .. } => vec![("name".to_string(), name.as_str())],
+            _ => Vec::new(),
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]

@@ -3,6 +3,7 @@
 //! first, so a designer fixes a file in one pass.
 
 use super::error::Problems;
+use super::limits::MAX_EMITTER_SPEED;
 use super::schema::{EntitySpec, LEVEL_VERSION, LevelFile, Shape, WallShape};
 use crate::sim::MaterialTable;
 
@@ -23,6 +24,7 @@ pub fn validate(level: &LevelFile, table: &MaterialTable, problems: &mut Problem
             format!("unsupported version {} (this build reads 1 to {LEVEL_VERSION})", level.version),
         );
     }
+    super::limits::check_counts(level, problems);
     let known = table.names();
     for (i, name) in level.materials.iter().enumerate() {
         check_material(&format!("materials[{i}]"), name, &known, &[], problems);
@@ -63,7 +65,15 @@ pub fn validate(level: &LevelFile, table: &MaterialTable, problems: &mut Problem
             );
         }
         check_point(&format!("{path}.pos"), emitter.pos, map, problems);
-        check_finite(&format!("{path}.velocity"), emitter.velocity, problems);
+        let speed = (emitter.velocity.0 as f64).hypot(emitter.velocity.1 as f64);
+        if check_finite(&format!("{path}.velocity"), emitter.velocity, problems)
+            && speed > MAX_EMITTER_SPEED as f64
+        {
+            let why = format!(
+                "a speed of {speed:.0} px/s, faster than the {MAX_EMITTER_SPEED} an emitter may have"
+            );
+            problems.push(&format!("{path}.velocity"), why);
+        }
         if !(emitter.rate.is_finite() && (0.0..=MAX_EMITTER_RATE).contains(&emitter.rate)) {
             problems.push(
                 &format!("{path}.rate"),

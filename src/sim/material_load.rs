@@ -10,6 +10,8 @@ use std::path::Path;
 /// The most mixing rules a table may hold (`react.rs` keeps a rule number per particle in a
 /// byte, beside its phase-change and detonation marks).
 pub const MAX_REACTIONS: usize = 250;
+/// Largest table file read (the shipped one is under 5 KiB).
+pub const MAX_TABLE_BYTES: u64 = 1 << 20;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum MaterialError {
@@ -269,9 +271,10 @@ fn to_material(d: &MaterialDef) -> Material {
 }
 
 impl MaterialTable {
+    /// Reads and validates a table file (at most `MAX_TABLE_BYTES`).
     pub fn load(path: impl AsRef<Path>) -> Result<MaterialTable, MaterialError> {
         let file = path.as_ref().display().to_string();
-        let text = std::fs::read_to_string(path.as_ref())
+        let text = crate::files::read_bounded(path.as_ref(), MAX_TABLE_BYTES)
             .map_err(|e| MaterialError::Io { file: file.clone(), reason: e.to_string() })?;
         Self::from_ron(&text, &file)
     }

@@ -2,7 +2,7 @@
 //! talk, Episode 1): a structure-of-arrays store of particles of many materials, a cell grid,
 //! and the stages of the step — grid, contact, heat, integrate, react, compact, events — plus
 //! materials loaded from `assets/materials.ron`, named scenes and a benchmark.
-//! Imports only `crate::field`; no ECS, no GPU.
+//! Imports only `crate::field` and `crate::files`; no ECS, no GPU.
 
 pub mod bench;
 mod blast;

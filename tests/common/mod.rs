@@ -87,3 +87,74 @@ pub fn corpus_level(name: &str) -> Level {
     Level::load(&repo_path(&format!("tests/replays/levels/{name}")), &materials())
         .expect("the corpus level loads")
 }
+
+/// One mutation of a text: a byte flipped, the text cut, a line duplicated or deleted, or a
+/// number replaced by an extreme.
+pub fn mutate(text: &str, kind: u8, at: usize, extreme: usize) -> String {
+    let mut bytes = text.as_bytes().to_vec();
+    let lines: Vec<&str> = text.lines().collect();
+    let line = at % lines.len().max(1);
+    let extremes = [
+        "0",
+        "-1",
+        "-129",
+        "128",
+        "65536",
+        "18446744073709551616",
+        "99999999999999999999",
+        "NaN",
+        "1e40",
+        "",
+    ];
+    match kind % 5 {
+        0 if !bytes.is_empty() => {
+            let i = at % bytes.len();
+            bytes[i] ^= 1 << (extreme % 8);
+            String::from_utf8_lossy(&bytes).into_owned()
+        }
+        1 => String::from_utf8_lossy(&bytes[..at % (bytes.len() + 1)]).into_owned(),
+        2 => lines
+            .iter()
+            .enumerate()
+            .flat_map(|(i, l)| if i == line { vec![*l, *l] } else { vec![*l] })
+            .collect::<Vec<_>>()
+            .join("\n"),
+        3 => lines
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != line)
+            .map(|(_, l)| *l)
+            .collect::<Vec<_>>()
+            .join("\n"),
+        _ => {
+            let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+            if let Some(l) = out.get_mut(line)
+                && let Some(range) = numbers(l).into_iter().nth_back(extreme % 3)
+            {
+                l.replace_range(range, extremes[extreme % extremes.len()]);
+            }
+            out.join("\n")
+        }
+    }
+}
+
+/// The byte ranges of the numbers in `line` (digits, with a sign and a point).
+fn numbers(line: &str) -> Vec<std::ops::Range<usize>> {
+    let b = line.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        let starts = b[i].is_ascii_digit() || (b[i] == b'-' && b.get(i + 1).is_some_and(u8::is_ascii_digit));
+        if !starts {
+            i += 1;
+            continue;
+        }
+        let from = i;
+        i += 1;
+        while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.') {
+            i += 1;
+        }
+        out.push(from..i);
+    }
+    out
+}

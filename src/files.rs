@@ -1,0 +1,18 @@
+//! Reading the text files players edit and share (levels, materials): at most a given size,
+//! so a huge or endless file is refused without being read whole. Imports nothing of the
+//! project.
+
+use std::io::Read;
+use std::path::Path;
+
+/// Reads a text file of at most `max` bytes (one byte more is read, so a larger file, or an
+/// endless one such as `/dev/zero`, is refused there).
+pub fn read_bounded(path: &Path, max: u64) -> std::io::Result<String> {
+    let mut text = String::new();
+    std::fs::File::open(path)?.take(max + 1).read_to_string(&mut text)?;
+    if text.len() as u64 > max {
+        let why = format!("larger than the {max} bytes it may be");
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidData, why));
+    }
+    Ok(text)
+}
