@@ -15,5 +15,7 @@ build: deps
 play: build
 	cargo run --release --locked -- play $(LEVEL)
 
+# CI=true: a test that needs the GPU adapter or Xvfb the deps step installed fails, rather than
+# skipping, when there is none.
 test: deps
-	cargo test --locked --all-targets
+	CI=true cargo test --locked --all-targets

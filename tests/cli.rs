@@ -119,6 +119,17 @@ fn subcommands_not_built_yet_say_so_and_exit_2() {
     assert!(stderr(&out).contains("not implemented yet"));
 }
 
+/// Whether a pixel has the colour of `material` as the renderer draws it.
+fn looks_like(material: &str, [r, g, b]: [i32; 3]) -> bool {
+    let water = b > r + 60 && b > g + 20;
+    match material {
+        "water" => water,
+        "magma" => r > 180 && r > b + 100 && g > 80,
+        "ice" => b > 180 && g > 160 && r > 120,
+        _ => r >= b && r - b < 60 && (40..170).contains(&r) && !water,
+    }
+}
+
 #[test]
 fn render_frame_writes_a_png_of_the_level() {
     let out_path = std::env::temp_dir().join(format!("magmaflow-frame-{}.png", std::process::id()));
@@ -141,11 +152,23 @@ fn render_frame_writes_a_png_of_the_level() {
     assert!(out.status.success(), "{}", stderr(&out));
     let (w, h, rgba) = magmaflow::render::read_png(&out_path).expect("a readable PNG");
     assert_eq!((w, h), (320, 180));
-    // Walls, water and magma: the picture has many distinct colours, not a blank target.
-    let mut colours: Vec<&[u8]> = rgba.chunks_exact(4).collect();
-    colours.sort();
-    colours.dedup();
-    assert!(colours.len() > 500, "only {} distinct colours", colours.len());
+    // The level's materials where the level puts them (the map at a quarter scale): the lake,
+    // the magma basin, the ice block on its ledge, and rock at the edge and under the pools.
+    let at = |x: usize, y: usize| -> [i32; 3] {
+        let i = (y * w as usize + x) * 4;
+        [rgba[i] as i32, rgba[i + 1] as i32, rgba[i + 2] as i32]
+    };
+    let samples = [
+        ("water", (60, 150)),
+        ("water", (120, 160)),
+        ("magma", (240, 158)),
+        ("ice", (90, 118)),
+        ("rock", (316, 100)),
+        ("rock", (90, 178)),
+    ];
+    for (what, (x, y)) in samples {
+        assert!(looks_like(what, at(x, y)), "{what} expected at ({x}, {y}), found {:?}", at(x, y));
+    }
     // RUST_LOG reaches the libraries' logs (here wgpu's), each line naming its source.
     let logged = Command::new(env!("CARGO_BIN_EXE_magmaflow"))
         .args([

@@ -21,6 +21,9 @@ const H: u32 = 160;
 const PIXEL_THRESHOLD: u8 = 24;
 /// At most this share of pixels may differ (llvmpipe vs a GPU, float rounding in blur chains).
 const MAX_DIFFERING: f64 = 0.004;
+/// And the whole picture may differ by at most this mean absolute channel difference (out of
+/// 255), so many small shifts under the threshold fail too.
+const MAX_MEAN_DIFF: f64 = 1.0;
 
 fn renderer() -> Option<Renderer> {
     match Renderer::new_headless([W, H]) {
@@ -56,7 +59,8 @@ fn check_golden(name: &str, rgba: &[u8]) {
     assert_eq!((gw, gh), (W, H), "golden {name} has the wrong size");
     let differing = differing_pixels(rgba, &golden, PIXEL_THRESHOLD);
     let allowed = (f64::from(W * H) * MAX_DIFFERING) as usize;
-    if differing > allowed {
+    let mean = mean_diff(rgba, &golden, 0, 0, W, H);
+    if differing > allowed || mean > MAX_MEAN_DIFF {
         write_png(&actual, W, H, rgba).ok();
         let diff: Vec<u8> = rgba
             .chunks_exact(4)
@@ -69,7 +73,8 @@ fn check_golden(name: &str, rgba: &[u8]) {
             .collect();
         write_png(&dir.join(format!("{name}-difference.png")), W, H, &diff).ok();
         panic!(
-            "{name}: {differing} pixels differ by more than {PIXEL_THRESHOLD} (allowed {allowed}); \
+            "{name}: {differing} pixels differ by more than {PIXEL_THRESHOLD} (allowed {allowed}), \
+             a mean difference of {mean:.2} (allowed {MAX_MEAN_DIFF}); \
              see {name}-actual.png and {name}-difference.png in {}; if the change is intended, \
              re-bless with MAGMAFLOW_BLESS=1 and say why in the commit",
             dir.display()
@@ -243,11 +248,14 @@ fn flow_pattern_adds_lighter_spots_that_follow_particle_uv() {
     assert!(changed.len() > 200, "flow spots cover {} pixels", changed.len());
     let lighter = changed.iter().filter(|(a, b)| b > a).count();
     assert!(lighter as f64 > 0.95 * changed.len() as f64, "spots are lighter: {lighter}/{}", changed.len());
-    // Different UVs give a different pattern: the spots follow the particles' fixed UV.
-    let mut other = pool(5);
-    other.uv.iter_mut().for_each(|uv| *uv = [1.0 - uv[1], uv[0]]);
+    // The same particles with other UVs give another pattern: the spots follow the UV.
+    // (Shifting each UV by a half wraps those near the centre, where the spots are, to the
+    // corners; a rotation about the centre would keep every spot.)
+    let mut other = pool(4);
+    other.uv.iter_mut().for_each(|uv| *uv = [(uv[0] + 0.5).fract(), (uv[1] + 0.5).fract()]);
     let moved = render(&mut r, &other);
-    assert!(differing_pixels(&flow, &moved, 20) > 100);
+    let moved = differing_pixels(&flow, &moved, 20);
+    assert!(moved > 200, "only {moved} pixels moved");
 }
 
 fn striped_water(s: &mut SyntheticScene) {
@@ -411,5 +419,20 @@ fn cave_overview_runs_every_fluid_pass() {
         img = render(&mut r, &s);
         s.advance(0.3);
     }
+    // Each fluid where the scene puts it: the magma glows, the water is blue, the foam whitens
+    // it, the gas is a lighter cloud over the dark cave, the walls are drawn round it all.
+    let (magma, water, foam, gas, cave, wall) = (
+        px(&img, 215, 128),
+        px(&img, 37, 68),
+        px(&img, 115, 112),
+        px(&img, 205, 30),
+        px(&img, 20, 100),
+        px(&img, 2, 80),
+    );
+    assert!(magma[0] > 200 && magma[1] > 80 && magma[2] < 120, "magma {magma:?}");
+    assert!(water[2] > water[0] + 60, "water {water:?}");
+    assert!(luma(foam) > luma(water) + 60.0, "foam {foam:?} on water {water:?}");
+    assert!(luma(gas) > luma(cave) + 40.0, "gas {gas:?} over the cave {cave:?}");
+    assert!(luma(wall) > luma(cave) + 20.0, "wall {wall:?} beside the cave {cave:?}");
     check_golden("cave", &img);
 }

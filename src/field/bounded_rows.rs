@@ -272,6 +272,15 @@ mod tests {
     /// frame differ), at several clamps and widths that are not a multiple of either block.
     #[test]
     fn both_instruction_sets_give_the_same_rows() {
+        // Without AVX2 `row` is the baseline build: nothing to compare.
+        #[cfg(target_arch = "x86_64")]
+        let has_avx2 = std::arch::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let has_avx2 = false;
+        if !has_avx2 {
+            eprintln!("skipped: this CPU has no AVX2 build of the row stage to compare");
+            return;
+        }
         let mut pixels = 0;
         // Unclamped, the stage runs at its full reach (the WIDE offsets included) and leaves
         // some pixels beyond it; both builds must leave the same ones.

@@ -279,6 +279,15 @@ mod tests {
 
     #[test]
     fn the_avx2_and_baseline_builds_give_the_same_state() {
+        // Without AVX2 both runs would be the baseline build: nothing to compare.
+        #[cfg(target_arch = "x86_64")]
+        let has_avx2 = std::arch::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let has_avx2 = false;
+        if !has_avx2 {
+            eprintln!("skipped: this CPU has no AVX2 build of the pair loops to compare");
+            return;
+        }
         let run = |baseline: bool| {
             BASELINE_ONLY.store(baseline, Ordering::Relaxed);
             let mut s = scenes::mixing(3000);

@@ -353,11 +353,45 @@ mod tests {
         }
     }
 
+    /// Bytes per particle of every per-particle array, from the struct itself: it is taken
+    /// apart whole, so a new field does not compile until it is counted here.
+    fn bytes_per_particle_of(p: &Particles) -> usize {
+        fn per<T>(_: &Vec<T>) -> usize {
+            size_of::<T>()
+        }
+        let Particles {
+            pos,
+            vel,
+            bias,
+            material,
+            enthalpy,
+            temperature,
+            life,
+            impact,
+            uv,
+            flags,
+            handle,
+            handles: Handles { entries, free_head: _ },
+            capacity: _,
+        } = p;
+        per(pos)
+            + per(vel)
+            + per(bias)
+            + per(material)
+            + per(enthalpy)
+            + per(temperature)
+            + per(life)
+            + per(impact)
+            + per(uv)
+            + per(flags)
+            + per(handle)
+            + per(entries)
+    }
+
     #[test]
     fn persistent_state_fits_64_bytes_per_particle() {
-        // 3 x 8 (pos, vel, uv) + 5 x 4 (bias, enthalpy, temperature, life, impact)
-        // + 1 (material) + 1 (flags) + 4 (handle) + 8 (slot entry) = 58.
-        assert_eq!(BYTES_PER_PARTICLE, 58);
+        // (The 64-byte budget is asserted at compile time beside the constant.)
+        assert_eq!(BYTES_PER_PARTICLE, bytes_per_particle_of(&Particles::with_capacity(1)));
     }
 
     #[test]
