@@ -61,6 +61,10 @@ enum Command {
         /// Ticks between `--trace` lines.
         #[arg(long, default_value_t = 60)]
         every: u64,
+        /// Headless: check the particle state's invariants after every stage of every tick;
+        /// the first broken one is named and the run exits 1.
+        #[arg(long, requires = "headless")]
+        validate: bool,
         /// Windowed: exit after this many frames (for smoke tests).
         #[arg(long, conflicts_with = "headless")]
         frames: Option<u64>,
@@ -149,6 +153,7 @@ fn main() -> ExitCode {
             stats_json,
             trace,
             every,
+            validate,
             frames,
             screenshot,
             campaign,
@@ -162,7 +167,7 @@ fn main() -> ExitCode {
             }
             let path = level.unwrap_or_else(|| PathBuf::from(DEFAULT_LEVEL));
             let Some((level, table)) = materials.level(&path) else { return ExitCode::from(2) };
-            let opts = cli::play::HeadlessOpts { ticks, inputs, record, stats_json, trace, every };
+            let opts = cli::play::HeadlessOpts { ticks, inputs, record, stats_json, trace, every, validate };
             cli::play::run(&level, table, opts)
         }
         Command::CheckLevel { file } => match materials.level(&file) {

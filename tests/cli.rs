@@ -513,3 +513,23 @@ fn every_subcommand_takes_a_material_table_validated_like_a_level() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).starts_with("/nonexistent/m.ron: cannot read"), "{}", stderr(&out));
 }
+
+#[test]
+fn validate_checks_a_headless_run_and_is_refused_without_headless() {
+    let out = magmaflow(&["play", "--headless", "--validate", "--ticks", "60", "levels/02_magma_cave.ron"]);
+    assert!(out.status.success(), "level 2's first second is valid: {}", stderr(&out));
+    let out = magmaflow(&[
+        "replay",
+        "--headless",
+        "--validate",
+        "tests/replays/05_missile_sets_off_a_chain.replay",
+    ]);
+    assert!(out.status.success(), "a chain of explosions is valid: {}", stderr(&out));
+    for args in
+        [vec!["play", "--validate", "levels/01_water_cave.ron"], vec!["replay", "--validate", "x.replay"]]
+    {
+        let out = magmaflow(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&out).contains("--headless"), "{args:?}: {}", stderr(&out));
+    }
+}

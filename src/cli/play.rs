@@ -20,6 +20,7 @@ pub struct HeadlessOpts {
     pub stats_json: bool,
     pub trace: Option<PathBuf>,
     pub every: u64,
+    pub validate: bool,
 }
 
 /// Frames played headless when neither `--ticks` nor a script says.
@@ -65,9 +66,15 @@ pub fn run(level: &Level, table: MaterialTable, opts: HeadlessOpts) -> ExitCode 
     };
     let bar = super::replay::progress(ticks);
     let started = Instant::now();
+    game.set_validation(opts.validate);
     for (i, frame) in frames.iter().enumerate() {
         game.step(*frame);
         bar.inc(1);
+        if let Some(v) = game.violation() {
+            bar.finish_and_clear();
+            eprintln!("magmaflow play: {}: {v}", level.source);
+            return ExitCode::FAILURE;
+        }
         if let Some(r) = recorder.as_mut()
             && let Err(e) = r.record(*frame, &mut game)
         {

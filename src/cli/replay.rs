@@ -72,6 +72,10 @@ pub struct ReplayArgs {
     /// still hold (after a deliberate change to the simulation).
     #[arg(long)]
     pub rehash: bool,
+    /// Check the particle state's invariants after every stage of every frame; the first
+    /// broken one is named and the replay exits 1.
+    #[arg(long, requires = "headless")]
+    pub validate: bool,
 }
 
 pub fn run(args: ReplayArgs, materials: MaterialTable) -> ExitCode {
@@ -215,6 +219,7 @@ fn play(args: &ReplayArgs, loaded: Loaded) -> ExitCode {
     };
     let inputs = loaded.replay.inputs();
     let mut game = Game::new(&loaded.level, loaded.materials.clone());
+    game.set_validation(args.validate);
     let start = match &args.from_snapshot {
         Some(path) => match load_snapshot(path, &loaded, &mut game) {
             Ok(frame) => frame,
@@ -296,7 +301,11 @@ fn play(args: &ReplayArgs, loaded: Loaded) -> ExitCode {
         eprintln!("magmaflow replay: --dump-at: {e}");
         return ExitCode::FAILURE;
     }
-    let ok = report(&loaded, &verdict, &inputs, &mut game, args);
+    let mut ok = report(&loaded, &verdict, &inputs, &mut game, args);
+    if let Some(v) = game.violation() {
+        println!("{}: the particle state is invalid: {v}", loaded.file);
+        ok = false;
+    }
     if args.stats_json {
         match serde_json::to_string(&game.stats()) {
             Ok(json) => println!("{json}"),

@@ -224,6 +224,16 @@ impl Game {
         &self.world.resource::<Particles>().0
     }
 
+    /// Checks the particle state's invariants after every stage (`--validate`); the first
+    /// broken one is `violation`.
+    pub fn set_validation(&mut self, on: bool) {
+        self.world.resource_mut::<Particles>().0.set_validation(on);
+    }
+
+    pub fn violation(&self) -> Option<crate::sim::Violation> {
+        self.particles().violation().cloned()
+    }
+
     /// The first ship's heat gauge (0 = cold, 1 = full).
     pub fn ship_heat(&mut self) -> f32 {
         let mut q = self.world.query::<(&StableId, &ShipHeat)>();

@@ -33,6 +33,7 @@ mod state;
 mod step;
 pub mod store;
 mod thermo;
+mod validate;
 mod world;
 
 pub use config::{Parallelism, SimConfig};
@@ -45,4 +46,5 @@ pub use material_subset::MaterialSet;
 pub use stage::{Stage, StageTimes};
 pub use state::{MAX_STATE_PARTICLES, PartDiff, SimState, StateError};
 pub use store::{BYTES_PER_PARTICLE, Handle};
+pub use validate::{MAX_WALL_PENETRATION, Violation};
 pub use world::{Melted, ParticleWorld, SpawnError};

@@ -80,6 +80,7 @@ impl ParticleWorld {
         let start = Instant::now();
         f(self);
         self.times.add(stage, start.elapsed());
+        self.validate_after(stage);
     }
 
     fn begin_tick(&mut self) {

@@ -69,6 +69,8 @@ pub struct ParticleWorld {
     pub(crate) times: StageTimes,
     /// Time spent recomputing the field where walls changed, since the last step began.
     pub(crate) field_time: std::time::Duration,
+    /// The invariant checks after each stage (validate.rs).
+    pub(crate) validation: super::validate::Validation,
 }
 
 /// The fixed flow-uv of the n-th spawned particle: the first SplitMix64 output seeded with n
@@ -116,6 +118,7 @@ impl ParticleWorld {
             react_out: ReactOutput::default(),
             times: StageTimes::default(),
             field_time: std::time::Duration::ZERO,
+            validation: Default::default(),
         }
     }
 
