@@ -6,7 +6,7 @@
 
 use super::events::TickEvents;
 use super::interactor::Interactors;
-use super::material::MaterialTable;
+use super::material::{MaterialTable, Phase};
 use super::store::Particles;
 use super::world::ParticleWorld;
 use crate::field::{SignedField, Tiles, WallMap};
@@ -96,6 +96,17 @@ impl SimState {
         }
         if let Some(m) = p.material.iter().find(|m| m.index() >= table.len()) {
             return Err(StateError(format!("material id {} is not in the table of {}", m.0, table.len())));
+        }
+        // Inside the map: a rigid particle outside it would stay there (nothing moves it).
+        // Interactors are where their entities put them, which may be past the edge.
+        let (w, h) = (self.walls.width() as f32, self.walls.height() as f32);
+        let outside = |i: usize| {
+            let q = p.pos[i];
+            table.get(p.material[i]).phase != Phase::Interactor
+                && !((0.0..=w).contains(&q.x) && (0.0..=h).contains(&q.y))
+        };
+        if let Some(i) = (0..p.len()).find(|&i| outside(i)) {
+            return Err(StateError(format!("particle {i} at {} is outside the {w} x {h} map", p.pos[i])));
         }
         let mut counts = vec![0u32; table.len()];
         p.material.iter().for_each(|m| counts[m.index()] += 1);
@@ -344,5 +355,8 @@ mod tests {
         let mut bad = s.world.state().clone();
         bad.counts[0] += 1;
         assert!(s.world.restore(bad).unwrap_err().0.contains("counts"));
+        let mut bad = s.world.state().clone();
+        bad.positions_mut()[9].y = -2.0;
+        assert!(s.world.restore(bad).unwrap_err().0.contains("particle 9 at ["), "outside the map");
     }
 }

@@ -78,9 +78,11 @@ impl ParticleWorld {
         let (w, h) = (self.state.walls.width() as f32, self.state.walls.height() as f32);
         let p = &self.state.particles;
         let outside = |q: glam::Vec2| !(q.x >= 0.0 && q.x <= w && q.y >= 0.0 && q.y <= h);
-        match (0..p.len())
-            .find(|&i| p.flags[i] & flag::DEAD == 0 && p.pos[i].is_finite() && outside(p.pos[i]))
-        {
+        // (Interactors are where their entities put them, which may be past the edge.)
+        let counted = |i: usize| {
+            p.flags[i] & flag::DEAD == 0 && self.table.get(p.material[i]).phase != Phase::Interactor
+        };
+        match (0..p.len()).find(|&i| counted(i) && p.pos[i].is_finite() && outside(p.pos[i])) {
             Some(i) => Err(format!("particle {i} at {} is outside the {w} x {h} map", p.pos[i])),
             None => Ok(()),
         }
