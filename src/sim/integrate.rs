@@ -21,7 +21,7 @@ use super::config::{Parallelism, SimConfig};
 use super::contact::ContactSums;
 use super::lanes::{Lane, Xy};
 use super::material::{MAX_MATERIALS, MaterialId, MaterialTable};
-use super::par::for_chunks;
+use super::par::for_blocks;
 use super::sleep;
 use super::store::Particles;
 use crate::field::{SignedField, Tiles};
@@ -37,6 +37,10 @@ pub struct IntegrateParams<'a> {
     pub sleepers: bool,
     pub par: Parallelism,
 }
+
+/// Particles per chunk of the stage: smaller than the other stages' (its cost per particle
+/// varies most, with the walls near it, so smaller chunks share it out more evenly).
+const CHUNK: usize = 256;
 
 /// Push-out passes per substep: a second and third resolve corners where leaving one wall
 /// touches another.
@@ -199,7 +203,7 @@ pub fn run(
     );
     type Slices<'c> = (&'c mut [Vec2], (&'c mut [Vec2], (&'c mut [f32], (&'c mut [f32], &'c mut [u8]))));
     // `move`: the loop reads its constants from registers, not through references to them.
-    for_chunks(ip.par, data, move |s, (pos, (vel, (bias, (impact, flags)))): Slices| {
+    for_blocks(ip.par, CHUNK, data, move |s, (pos, (vel, (bias, (impact, flags)))): Slices| {
         // Every slice cut to the chunk's length: one bounds check on `k` covers them all.
         let len = pos.len();
         let mut c = Chunk {
