@@ -6,13 +6,14 @@ use std::path::Path;
 use std::process::Command;
 
 /// Every rule of src/level/validate.rs has its file here.
-const RULES: [&str; 17] = [
+const RULES: [&str; 18] = [
     "version",
     "size",
     "unknown_material",
     "undeclared_material",
     "declared_twice",
     "emitter_speed",
+    "emitter_in_rock",
     "long_name",
     "pool_particles",
     "pool_lattice",

@@ -239,16 +239,18 @@ pub fn check_ship_start(level: &LevelFile, walls: &crate::field::WallMap, proble
     }
 }
 
-/// Every entity stands in open space.
+/// Every entity and emitter stands in open space (an emitter in rock would push its particles
+/// out wherever the rock is thinnest, through it if need be).
 pub fn check_entities_in_open_space(
     level: &LevelFile,
     walls: &crate::field::WallMap,
     problems: &mut Problems,
 ) {
-    for (i, e) in level.entities.iter().enumerate() {
-        let (x, y) = e.pos();
+    let entities = level.entities.iter().enumerate().map(|(i, e)| (format!("entities[{i}].pos"), e.pos()));
+    let emitters = level.emitters.iter().enumerate().map(|(i, e)| (format!("emitters[{i}].pos"), e.pos));
+    for (path, (x, y)) in entities.chain(emitters) {
         if walls.is_wall(x as u32, y as u32) {
-            problems.push(&format!("entities[{i}].pos"), format!("({x}, {y}) is inside a wall"));
+            problems.push(&path, format!("({x}, {y}) is inside a wall"));
         }
     }
 }
