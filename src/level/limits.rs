@@ -4,8 +4,9 @@
 
 use super::error::Problems;
 use super::raster::lattice_points;
-use super::schema::{LevelFile, Shape};
+use super::schema::{EntitySpec, LevelFile, Shape};
 use crate::field::WallMap;
+use crate::sim::material::MAX_MATERIALS;
 
 /// Largest level file read (the shipped ones are under 3 KiB).
 pub const MAX_LEVEL_BYTES: u64 = 1 << 20;
@@ -30,17 +31,32 @@ pub const MAX_NAME_BYTES: usize = 128;
 /// bounds it; anything near this is a typo).
 pub const MAX_EMITTER_SPEED: f32 = 1000.0;
 
-/// The counts, sizes and lengths of `level` against the limits.
-pub fn check_counts(level: &LevelFile, problems: &mut Problems) {
-    let lists = [
-        ("walls", level.walls.len(), MAX_WALL_SHAPES),
-        ("pools", level.pools.len(), MAX_POOLS),
-        ("emitters", level.emitters.len(), MAX_EMITTERS),
-        ("entities", level.entities.len(), MAX_ENTITIES),
+/// The counts, sizes and lengths of `level` against the limits; whether its lists are within
+/// theirs (a long name or polygon is reported but stops nothing).
+pub fn check_counts(level: &LevelFile, problems: &mut Problems) -> bool {
+    let mut within = true;
+    let mut lists = vec![
+        ("materials".to_string(), level.materials.len(), MAX_MATERIALS),
+        ("walls".to_string(), level.walls.len(), MAX_WALL_SHAPES),
+        ("pools".to_string(), level.pools.len(), MAX_POOLS),
+        ("emitters".to_string(), level.emitters.len(), MAX_EMITTERS),
+        ("entities".to_string(), level.entities.len(), MAX_ENTITIES),
     ];
+    for (i, e) in level.entities.iter().enumerate() {
+        if let EntitySpec::Switch { gates, vents, magnets, .. } = e {
+            for (field, names, max) in [
+                ("gates", gates, MAX_WALL_SHAPES),
+                ("vents", vents, MAX_EMITTERS),
+                ("magnets", magnets, MAX_ENTITIES),
+            ] {
+                lists.push((format!("entities[{i}].{field}"), names.len(), max));
+            }
+        }
+    }
     for (path, n, max) in lists {
         if n > max {
-            problems.push(path, format!("{n} entries, more than the {max} a level may have"));
+            problems.push(&path, format!("{n} entries, more than the {max} it may have"));
+            within = false;
         }
     }
     let shapes =
@@ -61,6 +77,7 @@ pub fn check_counts(level: &LevelFile, problems: &mut Problems) {
             problems.push(&path, format!("{} bytes long, longer than {MAX_NAME_BYTES}", name.len()));
         }
     }
+    within
 }
 
 /// Every name the level gives or refers to, with its field path.
@@ -159,7 +176,7 @@ mod tests {
     fn too_many_entities_or_polygon_points_are_named_at_their_list() {
         let gems = vec!["Gem(pos: (10, 10))"; 1025].join(", ");
         let got = problems("", &format!("Exit(pos: (5, 5)), {gems}"));
-        assert_eq!(got, ["entities: 1026 entries, more than the 1024 a level may have"]);
+        assert_eq!(got, ["entities: 1026 entries, more than the 1024 it may have"]);
         let ring: Vec<String> = (0..4097)
             .map(|i| {
                 let a = i as f32 / 4097.0 * std::f32::consts::TAU;
@@ -168,5 +185,9 @@ mod tests {
             .collect();
         let got = problems(&format!("Solid(points: [{}])", ring.join(", ")), "Exit(pos: (5, 5))");
         assert_eq!(got, ["walls[0].points: 4097 points, more than the 4096 a polygon may have"]);
+        // A long list of names is refused before any name in it is compared with the others.
+        let gates = vec!["\"g\""; 1025].join(", ");
+        let got = problems("", &format!("Exit(pos: (5, 5)), Switch(pos: (9, 9), gates: [{gates}])"));
+        assert_eq!(got, ["entities[1].gates: 1025 entries, more than the 1024 it may have"]);
     }
 }

@@ -24,7 +24,10 @@ pub fn validate(level: &LevelFile, table: &MaterialTable, problems: &mut Problem
             format!("unsupported version {} (this build reads 1 to {LEVEL_VERSION})", level.version),
         );
     }
-    super::limits::check_counts(level, problems);
+    // Over a limit, the checks below could take as long as the list is long squared.
+    if !super::limits::check_counts(level, problems) {
+        return;
+    }
     let known = table.names();
     for (i, name) in level.materials.iter().enumerate() {
         check_material(&format!("materials[{i}]"), name, &known, &[], problems);
