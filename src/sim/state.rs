@@ -98,22 +98,39 @@ impl SimState {
             return Err(StateError(format!("material id {} is not in the table of {}", m.0, table.len())));
         }
         // Inside the map: a rigid particle outside it would stay there (nothing moves it).
-        // Interactors are where their entities put them, which may be past the edge.
+        self.check_inside_map(table).map_err(StateError)?;
+        let mut counts = vec![0u32; table.len()];
+        p.material.iter().for_each(|m| counts[m.index()] += 1);
+        if counts.len() != self.counts.len() {
+            return Err(StateError("the material counts do not match the particles".into()));
+        }
+        if let Some(m) = counts.iter().zip(&self.counts).position(|(a, b)| a != b) {
+            let name = &table.get(super::MaterialId(m as u8)).name;
+            let (n, counted) = (counts[m], self.counts[m]);
+            let why = format!(
+                "the material counts do not match the particles: {n} {name} particles counted as {counted}"
+            );
+            return Err(StateError(why));
+        }
+        self.interactors.check(p, table).map_err(StateError)
+    }
+
+    /// Every live particle with finite values is inside the map, but interactors, which are
+    /// where their entities put them (an entity's ring may reach past the edge).
+    pub(crate) fn check_inside_map(&self, table: &MaterialTable) -> Result<(), String> {
+        let p = &self.particles;
         let (w, h) = (self.walls.width() as f32, self.walls.height() as f32);
         let outside = |i: usize| {
             let q = p.pos[i];
-            table.get(p.material[i]).phase != Phase::Interactor
+            p.flags[i] & super::store::flag::DEAD == 0
+                && q.is_finite()
+                && table.get(p.material[i]).phase != Phase::Interactor
                 && !((0.0..=w).contains(&q.x) && (0.0..=h).contains(&q.y))
         };
-        if let Some(i) = (0..p.len()).find(|&i| outside(i)) {
-            return Err(StateError(format!("particle {i} at {} is outside the {w} x {h} map", p.pos[i])));
+        match (0..p.len()).find(|&i| outside(i)) {
+            Some(i) => Err(format!("particle {i} at {} is outside the {w} x {h} map", p.pos[i])),
+            None => Ok(()),
         }
-        let mut counts = vec![0u32; table.len()];
-        p.material.iter().for_each(|m| counts[m.index()] += 1);
-        if counts != self.counts {
-            return Err(StateError("the material counts do not match the particles".into()));
-        }
-        self.interactors.check(p, table).map_err(StateError)
     }
 
     /// Every part that differs from `other`, in a fixed order (the divergence locator).

@@ -56,35 +56,19 @@ impl ParticleWorld {
     }
 
     fn check(&self, stage: Stage) -> Result<(), String> {
-        // Arrays of one length, handles pointing back, the free list whole (what a restored
-        // snapshot is checked for too).
-        self.state.particles.check()?;
         match stage {
             // Where the walls and the map's edge have pushed every particle out (a spawn may
             // start anywhere).
             Stage::Integrate => {
-                self.check_inside_map()?;
+                self.state.particles.check()?;
+                self.state.check_inside_map(&self.table)?;
                 self.check_clear_of_walls()
             }
-            Stage::Compact => {
-                self.check_finite()?;
-                self.check_counts()
-            }
-            _ => Ok(()),
-        }
-    }
-
-    fn check_inside_map(&self) -> Result<(), String> {
-        let (w, h) = (self.state.walls.width() as f32, self.state.walls.height() as f32);
-        let p = &self.state.particles;
-        let outside = |q: glam::Vec2| !(q.x >= 0.0 && q.x <= w && q.y >= 0.0 && q.y <= h);
-        // (Interactors are where their entities put them, which may be past the edge.)
-        let counted = |i: usize| {
-            p.flags[i] & flag::DEAD == 0 && self.table.get(p.material[i]).phase != Phase::Interactor
-        };
-        match (0..p.len()).find(|&i| counted(i) && p.pos[i].is_finite() && outside(p.pos[i])) {
-            Some(i) => Err(format!("particle {i} at {} is outside the {w} x {h} map", p.pos[i])),
-            None => Ok(()),
+            // The tick's deletions done: the whole state as a restored snapshot is checked
+            // (arrays, handles, finite values, inside the map, counts).
+            Stage::Compact => self.state.validate(&self.table).map_err(|e| e.0),
+            // Arrays of one length, handles pointing back, the free list whole.
+            _ => self.state.particles.check(),
         }
     }
 
@@ -109,37 +93,6 @@ impl ParticleWorld {
             }
         }
         Ok(())
-    }
-
-    fn check_finite(&self) -> Result<(), String> {
-        let p = &self.state.particles;
-        let bad = (0..p.len()).find(|&i| {
-            !(p.pos[i].is_finite()
-                && p.vel[i].is_finite()
-                && p.enthalpy[i].is_finite()
-                && p.bias[i].is_finite())
-        });
-        match bad {
-            Some(i) => Err(format!(
-                "particle {i} has a value that is not finite (pos {}, vel {})",
-                p.pos[i], p.vel[i]
-            )),
-            None => Ok(()),
-        }
-    }
-
-    fn check_counts(&self) -> Result<(), String> {
-        let mut counts = vec![0u32; self.table.len()];
-        for m in &self.state.particles.material {
-            counts[m.index()] += 1;
-        }
-        match counts.iter().zip(&self.state.counts).position(|(a, b)| a != b) {
-            Some(m) => {
-                let name = &self.table.get(super::MaterialId(m as u8)).name;
-                Err(format!("{} {name} particles counted as {}", counts[m], self.state.counts[m]))
-            }
-            None => Ok(()),
-        }
     }
 }
 
