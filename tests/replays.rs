@@ -109,13 +109,13 @@ fn each_shipped_level_hashes_as_pinned_and_stays_finite_at_tick_600() {
     // with `magmaflow play --headless --ticks 600 --stats-json LEVEL`), and say why in the
     // commit: an unexplained change here is a determinism or behaviour regression.
     let pinned = [
-        ("01_water_cave.ron", "9b9d42220b731d9a"),
+        ("01_water_cave.ron", "8087f05e4b782aec"),
         ("02_magma_cave.ron", "047e64b9effc4d8d"),
         ("03_ice_cave.ron", "424cfa7ca298b725"),
-        ("04_magnetic_cave.ron", "f7543eaf5145ccab"),
-        ("05_powder_cave.ron", "d6b65291dbcee012"),
+        ("04_magnetic_cave.ron", "d97f08a146b4b2f3"),
+        ("05_powder_cave.ron", "2bade32c7831dd21"),
         ("06_floodgates.ron", "b7d264696b88859f"),
-        ("07_magma_flow.ron", "0d3a5399dc30a8e7"),
+        ("07_magma_flow.ron", "1a37194665d7e71f"),
         ("08_finale.ron", "ea935ebbb38ba783"),
     ];
     let names: Vec<&str> = pinned.iter().map(|(n, _)| *n).collect();

@@ -104,3 +104,38 @@ fn sleeping_off_keeps_every_particle_awake() {
         assert_eq!(s.world.sleepers(), 0);
     }
 }
+
+/// The farthest distance (in diameters) from where a drop at `speed` px/s lands on a sleeping
+/// column to a particle it wakes, over the 60 ticks after it is dropped; with how many woke.
+fn wake_reach(speed: f32) -> (f32, usize) {
+    let (mut s, h, surface) = dropped_on_a_sleeping_column(speed);
+    let landing = Vec2::new(s.world.position(h).unwrap().x, surface);
+    // Slots move between ticks (the spatial sort): follow each particle by its handle.
+    let handles: Vec<_> = (0..s.world.len()).filter_map(|slot| s.world.handle_at(slot)).collect();
+    let asleep = |w: &ParticleWorld| -> Vec<bool> {
+        let now = w.asleep();
+        handles.iter().map(|&k| now[w.slot(k).unwrap()]).collect()
+    };
+    let (mut before, mut far, mut woken) = (asleep(&s.world), 0.0f32, 0);
+    for _ in 0..60 {
+        s.world.step();
+        let now = asleep(&s.world);
+        for (k, (&was, &is)) in handles.iter().zip(before.iter().zip(&now)) {
+            if was && !is {
+                far = far.max(s.world.position(*k).unwrap().distance(landing));
+                woken += 1;
+            }
+        }
+        before = now;
+    }
+    (far / (2.0 * R), woken)
+}
+
+#[test]
+fn a_drop_wakes_only_what_lies_within_a_few_diameters_of_where_it_lands() {
+    for (speed, reach) in [(50.0, 5.0), (200.0, 7.0)] {
+        let (far, woken) = wake_reach(speed);
+        assert!(woken > 5, "a drop at {speed} px/s woke only {woken} particles");
+        assert!(far <= reach, "a drop at {speed} px/s woke a particle {far} diameters away");
+    }
+}

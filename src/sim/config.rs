@@ -66,7 +66,9 @@ pub struct SimConfig {
     pub sleep_after: u8,
     /// Speed (px/s) below which a particle counts as still.
     pub still_speed: f32,
-    /// Relative speed (px/s) of a touching neighbour that wakes a sleeping particle.
+    /// Relative speed (px/s) of a touching neighbour that wakes a sleeping particle; a slower
+    /// touch is held as a settled pile holds it. Well above gravity's pull on a woken particle
+    /// in one substep (1.25 px/s), so a hit wakes what it reaches and not a chain behind it.
     pub wake_speed: f32,
     pub parallelism: Parallelism,
 }
@@ -90,7 +92,7 @@ impl Default for SimConfig {
             ambient_temperature: 20.0,
             sleep_after: 30,
             still_speed: 0.25,
-            wake_speed: 1.0,
+            wake_speed: 12.0,
             parallelism: Parallelism::Rayon { chunk: Parallelism::DEFAULT_CHUNK },
         }
     }

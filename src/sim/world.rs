@@ -406,6 +406,12 @@ impl ParticleWorld {
         self.state.sleepers
     }
 
+    /// Per slot, whether the particle sleeps (debug views, tests).
+    pub fn asleep(&self) -> Vec<bool> {
+        let after = self.config.sleep_after;
+        self.state.particles.flags.iter().map(|&f| sleep::asleep(f, after)).collect()
+    }
+
     pub fn walls(&self) -> &WallMap {
         &self.state.walls
     }
@@ -434,12 +440,12 @@ impl ParticleWorld {
     pub fn capacity(&self) -> usize {
         self.state.particles.capacity()
     }
-    /// Spawns refused because the world was full.
     /// Particles removed so far because a value of theirs stopped being finite.
     pub fn removed_nonfinite(&self) -> u64 {
         self.state.removed_nonfinite
     }
 
+    /// Spawns refused because the world was full.
     pub fn refused_spawns(&self) -> u64 {
         self.state.refused
     }
