@@ -2,7 +2,7 @@
 //! PixelJunk Shooter's fluid and particle physics.
 //!
 //! Dependencies point one way: `app`/`main` → `front` → `game`, `render`, `input`, `audio` → `sim`,
-//! `field`, `level`; `field` and `files` import nothing of the project.
+//! `field`, `level`; `field` imports only `rng`; `files` and `rng` import nothing of the project.
 
 pub mod app;
 pub mod audio;
@@ -14,4 +14,5 @@ pub mod input;
 pub mod level;
 pub mod render;
 pub mod replay;
+pub mod rng;
 pub mod sim;

@@ -4,7 +4,7 @@
 //! or, headless, kira's mock backend ([`player`]).
 //!
 //! Source: the events of the PixelJunk Shooter GDC 2010 talk's game; kira 0.12's API as
-//! recorded in /work/shared/notes/STACK.md (mock backend fallback when cpal has no device).
+//! recorded in `../shared/notes/STACK.md` (mock backend fallback when cpal has no device).
 
 pub mod mix;
 pub mod player;

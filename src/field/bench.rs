@@ -15,9 +15,10 @@ use super::compare::{ErrorStats, compare};
 use super::jfa_gpu::GpuJfa;
 use super::meijster::Meijster;
 use super::signed::{DEFAULT_MAX_DIST, SignedField, UNCLAMPED};
-use super::testmaps::{self, SplitMix64};
+use super::testmaps;
 use super::wallmap::{Rect, WallMap};
 use super::{Method, chamfer, dead_reckoning, jfa};
+use crate::rng::SplitMix64;
 
 /// One method on one map at one size and thread count.
 #[derive(Clone, Debug, Serialize)]

@@ -3,7 +3,7 @@
 //! ran JFA on the PC's GPU in 5-6 ms for 256x256 (8 passes) and split it over frames.
 //!
 //! Source: G. Rong, T.-S. Tan, "Jump flooding in GPU with applications to Voronoi diagram and
-//! distance transform" (I3D 2006); wgpu 30 API as in /work/shared/notes/STACK.md. Device
+//! distance transform" (I3D 2006); wgpu 30 API as in `../shared/notes/STACK.md`. Device
 //! creation never panics: a missing adapter is [`FieldError::NoGpuAdapter`], anything else a
 //! [`FieldError::Gpu`] naming the step that failed.
 

@@ -251,7 +251,8 @@ mod tests {
     use super::*;
     use crate::field::Rect;
     use crate::field::compare::brute_surface;
-    use crate::field::testmaps::{self, SplitMix64};
+    use crate::field::testmaps;
+    use crate::rng::SplitMix64;
 
     /// The talk's 4-sample gradient (central differences one pixel apart).
     fn gradient4(f: &SignedField, p: Vec2) -> Vec2 {

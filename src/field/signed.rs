@@ -5,7 +5,7 @@
 //! boundary is 0.5, gets darker as you move away from the wall"; "> 0.5 => collision". Here the
 //! field stores signed pixel distances (the picture is [`SignedField::brightness`]) and, per
 //! pixel, the nearest pixel of the other kind, so that push-out can use the exact direction
-//! where a 4-sample gradient vanishes (design notes: /work/shared/DESIGN.md "Distance fields").
+//! where a 4-sample gradient vanishes (design notes: `../shared/DESIGN.md`, "Distance fields").
 //!
 //! Convention: with `e` the Euclidean distance between pixel centres, a free pixel stores
 //! `-(e(nearest wall pixel) - 0.5)` and a wall pixel `+(e(nearest free pixel) - 0.5)`, so the
@@ -304,7 +304,7 @@ mod tests {
     fn windowed_update_equals_full_recompute_bit_for_bit() {
         let mut walls = testmaps::cave(160, 120, 7);
         let mut field = SignedField::exact(&walls);
-        let mut rng = testmaps::SplitMix64::new(99);
+        let mut rng = crate::rng::SplitMix64::new(99);
         for step in 0..40 {
             let (w, h) = (rng.below(40) + 1, rng.below(40) + 1);
             let (x0, y0) = (rng.below(170), rng.below(130)); // may stick out of the map

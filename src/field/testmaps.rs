@@ -2,41 +2,11 @@
 //! and single pixels, a cave-like map with thin walls and debris at any size, a synthetic map of
 //! circles and rectangles, and small corner/gap maps for push-out.
 //!
-//! Everything is a pure function of its arguments (SplitMix64, Steele/Lea/Flood 2014, as the
+//! Everything is a pure function of its arguments (`crate::rng::SplitMix64` as the
 //! generator; value noise from a hashed lattice), so a failing test reproduces from its seed.
 
 use super::wallmap::{Rect, WallMap};
-
-/// SplitMix64: tiny, seedable, and good enough for test maps.
-#[derive(Clone, Debug)]
-pub struct SplitMix64(u64);
-
-impl SplitMix64 {
-    pub fn new(seed: u64) -> SplitMix64 {
-        SplitMix64(seed)
-    }
-
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in 0..n (0 when n is 0).
-    pub fn below(&mut self, n: u32) -> u32 {
-        if n == 0 {
-            return 0;
-        }
-        (((self.next_u64() >> 32) * n as u64) >> 32) as u32
-    }
-
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f32 {
-        (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
-    }
-}
+use crate::rng::SplitMix64;
 
 /// Clamps requested sizes into the accepted range so generators never fail.
 fn clamp_side(s: u32) -> u32 {

@@ -1,7 +1,7 @@
 //! The input of every distance transform: a wall bitmap (`true` = wall), the half-open
 //! rectangles that name a changed region, and the errors for bad input.
 //!
-//! Coordinates follow the project contract (/work/scratch/CONTRACT.md): x right, y down,
+//! Coordinates, as everywhere in the project: x right, y down,
 //! pixel (x, y) covers [x, x+1) x [y, y+1). Outside the map counts as wall (levels are closed
 //! caves); the transforms model that as a one-pixel virtual wall frame around the map.
 

@@ -67,9 +67,8 @@ pub fn run_emitters(
 ) {
     let mut list: Vec<_> = emitters.iter_mut().collect();
     list.sort_by_key(|(id, _)| **id);
-    for (_, mut e) in list {
-        e.0.emit(&mut particles.0, tick.0, TICK_DT);
-    }
+    let mut vents: Vec<&mut sim::Emitter> = list.iter_mut().map(|(_, e)| &mut e.0).collect();
+    sim::emit_all(&mut vents, &mut particles.0, tick.0, TICK_DT);
 }
 
 /// Fills the level's pools; returns how many particles were refused for want of capacity.

@@ -10,7 +10,7 @@
 use super::scene::{
     Camera, FoamEvent, FrameScene, Hud, MaterialLook, ParticleSlices, Phase, Sprite, WallImage,
 };
-use crate::field::testmaps::SplitMix64;
+use crate::rng::SplitMix64;
 
 pub const WATER: u8 = 0;
 pub const MAGMA: u8 = 1;

@@ -37,7 +37,7 @@ mod validate;
 mod world;
 
 pub use config::{Parallelism, SimConfig};
-pub use emitter::Emitter;
+pub use emitter::{Emitter, emit_all};
 pub use events::{Explosion, Foam, TickEvents};
 pub use interactor::{InteractorContacts, MaterialCount};
 pub use material::{Explosive, Material, MaterialId, MaterialTable, Phase, Reaction, Transition};

@@ -112,7 +112,7 @@ impl Geometry {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::field::testmaps::SplitMix64;
+    use crate::rng::SplitMix64;
     use crate::sim::grid::HotLanes;
 
     /// The lanes of four candidates, padded like the grid's.

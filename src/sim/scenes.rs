@@ -39,9 +39,8 @@ impl Scene {
     /// One tick as a level runs it: the emitters spawn, the flyers move, the world steps.
     pub fn step(&mut self) {
         let (tick, dt) = (self.world.tick(), self.world.config().tick_dt());
-        for e in &mut self.emitters {
-            e.emit(&mut self.world, tick, dt);
-        }
+        let mut emitters: Vec<&mut Emitter> = self.emitters.iter_mut().collect();
+        super::emitter::emit_all(&mut emitters, &mut self.world, tick, dt);
         for f in &self.flyers {
             f.fly(&mut self.world, tick + 1);
         }

@@ -1,5 +1,5 @@
 //! `ParticleWorld`: the particle store, the walls and their distance field, and each stage's own
-//! scratch, behind the API the game and renderer use (CONTRACT.md `crate::sim`): spawning
+//! scratch, behind the API the game and renderer use: spawning
 //! (refused and counted beyond capacity), interactors, laser and blast hooks, wall changes and
 //! read-only views. The step itself is in `step.rs`.
 
@@ -16,8 +16,8 @@ use super::sleep;
 use super::stage::StageTimes;
 use super::state::SimState;
 use super::store::{Handle, NewParticle, Particles, flag};
-use crate::field::testmaps::SplitMix64;
 use crate::field::{Rect, SignedField, Tiles, WallMap};
+use crate::rng::SplitMix64;
 use glam::Vec2;
 use std::fmt;
 
@@ -263,6 +263,27 @@ impl ParticleWorld {
         let handles: Vec<Handle> =
             near.iter().take(max as usize).map(|(_, i)| p.handles.handle_of_index(*i)).collect();
         handles.into_iter().filter(|h| self.despawn(*h)).count() as u32
+    }
+
+    /// How many live particles other than interactors lie in each of `discs` (centre, radius;
+    /// a vent's nozzle: emitter.rs). One pass over the particles, the discs sorted by x; a
+    /// count, so the same in any order.
+    pub fn crowding(&self, discs: &[(Vec2, f32)]) -> Vec<u32> {
+        let p = &self.state.particles;
+        let interactor = self.table.interactor();
+        let reach = discs.iter().map(|d| d.1).fold(0.0, f32::max);
+        let mut by_x: Vec<(f32, usize)> = discs.iter().enumerate().map(|(i, d)| (d.0.x, i)).collect();
+        by_x.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut counts = vec![0; discs.len()];
+        for s in (0..p.len()).filter(|&s| p.flags[s] & flag::DEAD == 0 && Some(p.material[s]) != interactor) {
+            let x = p.pos[s].x;
+            let first = by_x.partition_point(|c| c.0 < x - reach);
+            for &(_, i) in by_x[first..].iter().take_while(|c| c.0 <= x + reach) {
+                let (centre, r) = discs[i];
+                counts[i] += (p.pos[s].distance_squared(centre) <= r * r) as u32;
+            }
+        }
+        counts
     }
 
     /// Sets a particle's temperature (scenes, the editor). False if `h` is stale.
