@@ -2,10 +2,11 @@
 //! PixelJunk Shooter's fluid and particle physics.
 //!
 //! Dependencies point one way: `app`/`main` → `front` → `game`, `render`, `input`, `audio` → `sim`,
-//! `field`, `level`; `field` imports only `rng`; `files` and `rng` import nothing of the project.
+//! `field`, `level`; `editor` → `level`; `field` imports only `rng`; `files` and `rng` import nothing of the project.
 
 pub mod app;
 pub mod audio;
+pub mod editor;
 pub mod field;
 pub mod files;
 pub mod front;

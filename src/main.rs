@@ -90,8 +90,8 @@ enum Command {
     },
     /// Run the named benchmark scenes and print speed against error (reported, never asserted).
     Bench(BenchArgs),
-    /// Open the stage editor.
-    Edit { level: Option<PathBuf> },
+    /// The stage editor: apply editor commands to a level headless and save it.
+    Edit(cli::edit::EditArgs),
     /// Validate a level file; prints `file:line:col: field.path: reason` and exits 2 when bad.
     CheckLevel { file: PathBuf },
 }
@@ -194,13 +194,11 @@ fn main() -> ExitCode {
             render_frame(&level, table, ticks, &out, &size)
         }
         Command::Bench(args) => bench(args, &materials),
-        Command::Edit { .. } => not_yet("edit"),
+        Command::Edit(args) => match materials.load() {
+            Some(table) => cli::edit::run(args, &table),
+            None => ExitCode::from(2),
+        },
     }
-}
-
-fn not_yet(what: &str) -> ExitCode {
-    eprintln!("magmaflow {what}: not implemented yet");
-    ExitCode::from(2)
 }
 
 /// Logging to stderr through `env_logger`: the project's information and every library's

@@ -6,7 +6,7 @@ use std::path::Path;
 use std::process::Command;
 
 /// Every rule of src/level/validate.rs has its file here.
-const RULES: [&str; 18] = [
+const RULES: [&str; 21] = [
     "version",
     "size",
     "unknown_material",
@@ -25,6 +25,9 @@ const RULES: [&str; 18] = [
     "stop_tick",
     "empty_rect",
     "rigid_emitter",
+    "unknown_template",
+    "template_path",
+    "template_scale",
 ];
 
 #[test]

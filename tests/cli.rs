@@ -212,13 +212,6 @@ fn bench_sim_runs_the_particle_counts_asked_for() {
     assert!(rows.as_array().unwrap().iter().all(|r| r["threads"] == 1));
 }
 
-/// A scratch folder for one test.
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("magmaflow-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn stdout(out: &Output) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
@@ -244,7 +237,7 @@ fn record_fly(dir: &std::path::Path) -> String {
 
 #[test]
 fn a_recorded_replay_verifies_and_a_changed_hash_is_named() {
-    let dir = scratch("verify");
+    let dir = common::scratch("verify");
     let replay = record_fly(&dir);
     let text = std::fs::read_to_string(&replay).unwrap();
     assert_eq!(
@@ -289,7 +282,7 @@ fn a_recorded_replay_verifies_and_a_changed_hash_is_named() {
 
 #[test]
 fn bad_replays_exit_2_with_one_line_naming_the_file() {
-    let dir = scratch("bad-replays");
+    let dir = common::scratch("bad-replays");
     let replay = record_fly(&dir);
     let text = std::fs::read_to_string(&replay).unwrap();
     let cases = [
@@ -332,7 +325,7 @@ fn bad_replays_exit_2_with_one_line_naming_the_file() {
 
 #[test]
 fn a_snapshot_resumes_a_replay_and_the_sync_test_and_trace_run() {
-    let dir = scratch("snapshot");
+    let dir = common::scratch("snapshot");
     let replay = record_fly(&dir);
     let snap = dir.join("at137.snap").display().to_string();
     let out = magmaflow(&["replay", &replay, "--headless", "--verify", "--snapshot-at", "137", &snap]);
@@ -376,7 +369,7 @@ fn a_snapshot_resumes_a_replay_and_the_sync_test_and_trace_run() {
 
 #[test]
 fn a_replay_folder_prints_a_line_per_case_a_summary_and_junit() {
-    let dir = scratch("corpus");
+    let dir = common::scratch("corpus");
     let replay = record_fly(&dir);
     std::fs::write(
         dir.join("fly.expect.ron"),

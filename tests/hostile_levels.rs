@@ -1,4 +1,4 @@
-//! The level, material, campaign, settings and progress readers on hostile input (property
+//! The level, material, template, campaign, settings and progress readers on hostile input (property
 //! tests, bounded case counts): arbitrary bytes and mutations of every shipped file (byte
 //! flips, truncations, duplicated and deleted lines, numbers replaced by extremes) give a value
 //! or a clean error naming the file, never a panic; a level that loads stays inside its limits
@@ -61,6 +61,25 @@ proptest! {
         let text = common::mutate(&shipped("assets/materials.ron"), kind, at, extreme);
         if let Err(e) = MaterialTable::from_ron(&text, "m.ron") {
             prop_assert!(e.to_string().starts_with("m.ron"), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_mutated_template_is_laid_or_named_at_the_wall(which in 0usize..3, kind in 0u8..5, at in 0usize..1500, extreme in 0usize..100) {
+        let name = ["boulders", "ice", "cave_wall"][which];
+        let dir = scratch("templates");
+        std::fs::create_dir_all(&dir).unwrap();
+        for other in ["boulders", "ice", "cave_wall"] {
+            let text = shipped(&format!("assets/templates/{other}.ron"));
+            let text = if other == name { common::mutate(&text, kind, at, extreme) } else { text };
+            std::fs::write(dir.join(format!("{other}.ron")), text).unwrap();
+        }
+        let templates = magmaflow::level::Templates::load_dir(&dir).unwrap();
+        let level = format!("(version: 1, name: \"t\", size: (640, 360), base: Open, walls: [
+            Template(template: {name:?}, path: [(0, 300), (320, 200), (640, 300)], seed: 9)], ship_start: (40, 40))");
+        match Level::parse_with(&level, "t.ron", &common::materials(), &templates) {
+            Ok(level) => playable(&level)?,
+            Err(e) => prop_assert!(e.to_string().starts_with("t.ron:2:") && e.to_string().contains("walls[0]"), "{e}"),
         }
     }
 

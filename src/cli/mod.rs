@@ -1,7 +1,9 @@
-//! The command line's subcommands that need more than a few lines: headless play and replay.
+//! The command line's subcommands that need more than a few lines: headless play and replay,
+//! the benchmarks of games and replays, and the editor's headless commands.
 
 pub mod bench_game;
 pub mod bench_replay;
+pub mod edit;
 pub mod frames;
 pub mod play;
 pub mod replay;

@@ -6,10 +6,10 @@ use std::process::ExitCode;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use magmaflow::files::write_atomically;
 use magmaflow::game::Game;
 use magmaflow::replay::corpus::{self, CaseResult};
 use magmaflow::replay::record::materials_hash;
-use magmaflow::replay::snapshot::write_atomically;
 use magmaflow::replay::{Loaded, Snapshot, Trace, VerifyOpts, dump_text, locate, open, verify};
 use magmaflow::sim::MaterialTable;
 

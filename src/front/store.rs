@@ -50,28 +50,11 @@ impl DataDir {
     }
 }
 
-/// Writes `text` to `path` through `path.tmp`, synced, then renamed into place.
-pub fn write_atomically(path: &Path, text: &str) -> io::Result<()> {
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)?;
-    }
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    let tmp = PathBuf::from(tmp);
-    {
-        use std::io::Write;
-        let mut file = std::fs::File::create(&tmp)?;
-        file.write_all(text.as_bytes())?;
-        file.sync_all()?;
-    }
-    std::fs::rename(&tmp, path)
-}
-
 /// Saves `value` as RON.
 pub fn save<T: Serialize>(path: &Path, value: &T) -> io::Result<()> {
     let text = ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default())
         .map_err(|e| io::Error::other(e.to_string()))?;
-    write_atomically(path, &text)
+    crate::files::write_atomically(path, text.as_bytes())
 }
 
 /// Reads a RON file that `check` accepts. A missing file is the default, silently; an

@@ -3,8 +3,8 @@
 //! shipped levels use a small fraction of each).
 
 use super::error::Problems;
-use super::raster::lattice_points;
-use super::schema::{EntitySpec, LevelFile, Shape};
+use super::raster::{WallPolygons, lattice_points};
+use super::schema::{EntitySpec, LevelFile, Shape, WallShape};
 use crate::field::WallMap;
 use crate::sim::material::MAX_MATERIALS;
 
@@ -59,8 +59,9 @@ pub fn check_counts(level: &LevelFile, problems: &mut Problems) -> bool {
             within = false;
         }
     }
+    let field = |w: &WallShape| if matches!(w, WallShape::Template { .. }) { "path" } else { "points" };
     let shapes =
-        level.walls.iter().map(|w| w.points()).enumerate().map(|(i, p)| (format!("walls[{i}].points"), p));
+        level.walls.iter().enumerate().map(|(i, w)| (format!("walls[{i}].{}", field(w)), w.points()));
     let pools = level.pools.iter().enumerate().filter_map(|(i, p)| match &p.shape {
         Shape::Polygon { points } => Some((format!("pools[{i}].shape.points"), &points[..])),
         Shape::Rect { .. } => None,
@@ -98,11 +99,11 @@ fn names(level: &LevelFile) -> Vec<(String, &str)> {
     out
 }
 
-/// The wall shapes' bounding boxes against `MAX_WALL_COVER` maps (call once the points are
-/// known to be inside the map).
-pub fn check_wall_cover(level: &LevelFile, problems: &mut Problems) {
+/// The wall polygons' bounding boxes (a template's laid parts included) against
+/// `MAX_WALL_COVER` maps (call once the points are known to be inside the map).
+pub fn check_wall_cover(level: &LevelFile, polygons: &WallPolygons, problems: &mut Problems) {
     let map = level.size.0 as f64 * level.size.1 as f64;
-    let cover: f64 = level.walls.iter().map(|w| box_area(w.points())).sum();
+    let cover: f64 = polygons.iter().flatten().map(|p| box_area(p)).sum();
     if cover > MAX_WALL_COVER * map {
         let maps = cover / map;
         problems.push("walls", format!("the shapes cover {maps:.0} maps, more than {MAX_WALL_COVER}"));

@@ -6,6 +6,7 @@ mod limits;
 mod locate;
 mod raster;
 mod schema;
+pub mod templates;
 mod validate;
 
 use std::path::Path;
@@ -13,8 +14,11 @@ use std::path::Path;
 pub use error::{LevelError, LevelErrors, Problems};
 pub use limits::*;
 pub use locate::{Locations, TextPos, locate};
-pub use raster::{lattice_points, rasterise_soft_rock, rasterise_walls};
-pub use schema::{Base, Emitter, EntitySpec, LEVEL_VERSION, LevelFile, Pool, Shape, SuitKind, WallShape};
+pub use raster::{WallPolygons, lattice_points, rasterise_soft_rock, rasterise_walls, wall_polygons};
+pub use schema::{
+    Base, Emitter, EntitySpec, LEVEL_VERSION, LevelFile, Paint, Pool, Shape, SuitKind, WallShape,
+};
+pub use templates::Templates;
 
 use crate::field::WallMap;
 use crate::sim::MaterialTable;
@@ -33,8 +37,19 @@ pub struct Level {
 }
 
 impl Level {
-    /// Parses and validates `text` against the material table; `source` names it in errors.
+    /// Parses and validates `text` against the material table and the standard templates
+    /// (`Templates::standard`); `source` names it in errors.
     pub fn parse(text: &str, source: &str, materials: &MaterialTable) -> Result<Level, LevelErrors> {
+        Level::parse_with(text, source, materials, &Templates::standard())
+    }
+
+    /// `parse` with the templates given.
+    pub fn parse_with(
+        text: &str,
+        source: &str,
+        materials: &MaterialTable,
+        templates: &Templates,
+    ) -> Result<Level, LevelErrors> {
         if text.len() as u64 > MAX_LEVEL_BYTES {
             return Err(LevelErrors::too_large(source, text.len() as u64));
         }
@@ -49,15 +64,22 @@ impl Level {
             }
         };
         validate::validate(&file, materials, &mut problems);
+        if !problems.is_empty() {
+            return Err(problems.fail());
+        }
+        // Only once every shape and spacing is valid: these bound what is allocated next.
+        let (laid, template_texts) = templates::lay_walls(&file, templates, &mut problems);
+        let polygons = wall_polygons(&file, laid);
         if problems.is_empty() {
-            // Only once every shape and spacing is valid: these bound what is allocated next.
-            limits::check_wall_cover(&file, &mut problems);
+            limits::check_wall_cover(&file, &polygons, &mut problems);
             limits::check_pool_lattice(&file, &mut problems);
         }
         if !problems.is_empty() {
             return Err(problems.fail());
         }
-        let (walls, soft) = match rasterise_walls(&file).and_then(|w| Ok((w, rasterise_soft_rock(&file)?))) {
+        let rasters =
+            rasterise_walls(&file, &polygons).and_then(|w| Ok((w, rasterise_soft_rock(&file, &polygons)?)));
+        let (walls, soft) = match rasters {
             Ok(maps) => maps,
             Err(e) => {
                 problems.push("size", e.to_string());
@@ -68,7 +90,10 @@ impl Level {
         validate::check_entities_in_open_space(&file, &walls, &mut problems);
         limits::check_pool_particles(&file, &walls, &mut problems);
         problems.into_result()?;
-        let content_hash = xxhash_rust::xxh3::xxh3_64(text.as_bytes());
+        // The templates it lays are part of its content.
+        let content =
+            std::iter::once(text).chain(template_texts.iter().map(String::as_str)).collect::<Vec<_>>();
+        let content_hash = xxhash_rust::xxh3::xxh3_64(content.join("\n").as_bytes());
         Ok(Level { file, walls, soft, content_hash, source: source.to_string() })
     }
 

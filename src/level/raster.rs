@@ -8,26 +8,38 @@ use super::schema::{Base, LevelFile, Shape, WallShape};
 use crate::field::wallmap::polygon_row_crossings;
 use crate::field::{FieldError, WallMap};
 
+/// Each wall shape's polygons: its own points, or the parts a template laid for it.
+pub type WallPolygons = Vec<Vec<Vec<(f32, f32)>>>;
+
+/// The polygons of `level`'s wall shapes, with `laid` holding each template's (in its place).
+pub fn wall_polygons(level: &LevelFile, mut laid: WallPolygons) -> WallPolygons {
+    for (shape, polygons) in level.walls.iter().zip(laid.iter_mut()) {
+        if !matches!(shape, WallShape::Template { .. }) {
+            *polygons = vec![shape.points().to_vec()];
+        }
+    }
+    laid
+}
+
 /// The level's wall bitmap: `base`, then each wall shape painted in order.
-pub fn rasterise_walls(level: &LevelFile) -> Result<WallMap, FieldError> {
+pub fn rasterise_walls(level: &LevelFile, polygons: &WallPolygons) -> Result<WallMap, FieldError> {
     let (w, h) = level.size;
     let mut walls = WallMap::new(w, h)?;
     if level.base == Base::Solid {
         fill_all(&mut walls);
     }
-    for shape in &level.walls {
-        walls.fill_polygon(shape.points(), shape.is_wall());
+    for (shape, polys) in level.walls.iter().zip(polygons) {
+        polys.iter().for_each(|p| walls.fill_polygon(p, shape.is_wall()));
     }
     Ok(walls)
 }
 
-/// The soft rock of the map: the pixels a `Soft` shape painted that no later shape painted
-/// over.
-pub fn rasterise_soft_rock(level: &LevelFile) -> Result<WallMap, FieldError> {
+/// The soft rock of the map: the pixels a soft shape painted that no later shape painted over.
+pub fn rasterise_soft_rock(level: &LevelFile, polygons: &WallPolygons) -> Result<WallMap, FieldError> {
     let (w, h) = level.size;
     let mut soft = WallMap::new(w, h)?;
-    for shape in &level.walls {
-        soft.fill_polygon(shape.points(), matches!(shape, WallShape::Soft { .. }));
+    for (shape, polys) in level.walls.iter().zip(polygons) {
+        polys.iter().for_each(|p| soft.fill_polygon(p, shape.is_soft()));
     }
     Ok(soft)
 }

@@ -13,6 +13,7 @@
 //!         Solid(points: [(600, 300), (700, 300), (650, 420)]),
 //!         Soft(points: [(900, 600), (960, 600), (960, 680), (900, 680)]),  // breaks in a blast
 //!         Gate(name: "east", points: [(1000, 500), (1010, 500), (1010, 680), (1000, 680)]),
+//!         Template(template: "boulders", path: [(40, 680), (600, 680)], seed: 3, scale: 1.5),
 //!     ],
 //!     ship_start: (200, 150),
 //!     pools: [(material: "water", shape: Rect(min: (800, 500), max: (1200, 670)), spacing: 4.0)],
@@ -27,12 +28,12 @@
 //! )
 //! ```
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// The newest level format version this build reads (1 is read too: a sandbox with no goal).
 pub const LEVEL_VERSION: u32 = 2;
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct LevelFile {
     pub version: u32,
@@ -66,7 +67,7 @@ impl LevelFile {
 }
 
 /// Something placed in a format-2 level.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub enum EntitySpec {
     /// A survivor standing in the cave, to be carried out with the claw.
@@ -117,7 +118,7 @@ fn switched_on() -> bool {
 }
 
 /// What a suit does to the ship that wears it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Deserialize, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Deserialize, Serialize)]
 pub enum SuitKind {
     /// Fire sprays magma (for ice levels).
     Magma,
@@ -129,9 +130,10 @@ pub enum SuitKind {
     Magnetic,
 }
 
-impl EntitySpec {
-    pub fn pos(&self) -> (f32, f32) {
-        match self {
+/// Every entity's `pos` field, borrowed as `$e` is (one list for `pos` and `pos_mut`).
+macro_rules! entity_pos {
+    ($e:expr) => {
+        match $e {
             EntitySpec::Survivor { pos }
             | EntitySpec::Exit { pos }
             | EntitySpec::Gem { pos }
@@ -142,8 +144,18 @@ impl EntitySpec {
             | EntitySpec::Suit { pos, .. }
             | EntitySpec::Pod { pos }
             | EntitySpec::Magnet { pos, .. }
-            | EntitySpec::Laser { pos, .. } => *pos,
+            | EntitySpec::Laser { pos, .. } => pos,
         }
+    };
+}
+
+impl EntitySpec {
+    pub fn pos(&self) -> (f32, f32) {
+        *entity_pos!(self)
+    }
+
+    pub fn pos_mut(&mut self) -> &mut (f32, f32) {
+        entity_pos!(self)
     }
 
     /// The names it gives or refers to, each with its field (`name`, `gates[0]`, …).
@@ -163,7 +175,7 @@ impl EntitySpec {
     }
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 pub enum Base {
     /// Solid rock everywhere; caves are carved out.
     #[default]
@@ -172,7 +184,7 @@ pub enum Base {
     Open,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub enum WallShape {
     /// A polygon filled with wall.
@@ -184,25 +196,67 @@ pub enum WallShape {
     Soft { points: Vec<(f32, f32)> },
     /// A polygon of wall that vanishes when a switch naming it is thrown.
     Gate { name: String, points: Vec<(f32, f32)> },
+    /// A wall template's parts (`assets/templates/NAME.ron`, templates.rs) laid along `path`
+    /// and painted as `paint`; `seed` picks and reverses the parts, `scale` sizes them.
+    Template {
+        template: String,
+        path: Vec<(f32, f32)>,
+        #[serde(default)]
+        paint: Paint,
+        #[serde(default)]
+        seed: u64,
+        #[serde(default = "unit_scale")]
+        scale: f32,
+    },
 }
 
-impl WallShape {
-    pub fn points(&self) -> &[(f32, f32)] {
-        match self {
+fn unit_scale() -> f32 {
+    1.0
+}
+
+/// What a template's parts paint.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+pub enum Paint {
+    #[default]
+    Solid,
+    Soft,
+    Carve,
+}
+
+/// A wall shape's points (a template's path), borrowed as `$w` is.
+macro_rules! wall_points {
+    ($w:expr) => {
+        match $w {
             WallShape::Solid { points }
             | WallShape::Carve { points }
             | WallShape::Soft { points }
             | WallShape::Gate { points, .. } => points,
+            WallShape::Template { path, .. } => path,
         }
+    };
+}
+
+impl WallShape {
+    pub fn points(&self) -> &[(f32, f32)] {
+        wall_points!(self)
     }
 
-    /// Whether the shape paints wall (every kind but `Carve`).
+    pub fn points_mut(&mut self) -> &mut Vec<(f32, f32)> {
+        wall_points!(self)
+    }
+
+    /// Whether the shape paints wall (every kind but `Carve` and carving templates).
     pub fn is_wall(&self) -> bool {
-        !matches!(self, WallShape::Carve { .. })
+        !matches!(self, WallShape::Carve { .. } | WallShape::Template { paint: Paint::Carve, .. })
+    }
+
+    /// Whether what it paints is soft rock.
+    pub fn is_soft(&self) -> bool {
+        matches!(self, WallShape::Soft { .. } | WallShape::Template { paint: Paint::Soft, .. })
     }
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub enum Shape {
     Rect { min: (f32, f32), max: (f32, f32) },
@@ -210,7 +264,7 @@ pub enum Shape {
 }
 
 /// A region filled with particles of one material on a square lattice.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Pool {
     pub material: String,
@@ -220,7 +274,7 @@ pub struct Pool {
 }
 
 /// A point that spawns particles at a steady rate.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Emitter {
     pub material: String,

@@ -5,6 +5,7 @@
 use super::error::Problems;
 use super::limits::MAX_EMITTER_SPEED;
 use super::schema::{EntitySpec, LEVEL_VERSION, LevelFile, Shape, WallShape};
+use super::templates::TEMPLATE_SCALES;
 use crate::sim::MaterialTable;
 
 /// Smallest and largest map side accepted (the wall field refuses anything larger).
@@ -44,7 +45,10 @@ pub fn validate(level: &LevelFile, table: &MaterialTable, problems: &mut Problem
     }
     let map = (w as f32, h as f32);
     for (i, shape) in level.walls.iter().enumerate() {
-        check_polygon(&format!("walls[{i}].points"), shape.points(), map, problems);
+        match shape {
+            WallShape::Template { path, scale, .. } => check_template_wall(i, path, *scale, map, problems),
+            _ => check_polygon(&format!("walls[{i}].points"), shape.points(), map, problems),
+        }
     }
     check_point("ship_start", level.ship_start, map, problems);
     for (i, pool) in level.pools.iter().enumerate() {
@@ -208,6 +212,23 @@ fn check_polygon(path: &str, points: &[(f32, f32)], map: (f32, f32), problems: &
     }
     for (i, p) in points.iter().enumerate() {
         check_point(&format!("{path}[{i}]"), *p, map, problems);
+    }
+}
+
+/// A template's path: at least two points, inside the map; a scale within `TEMPLATE_SCALES`.
+fn check_template_wall(i: usize, path: &[(f32, f32)], scale: f32, map: (f32, f32), problems: &mut Problems) {
+    if path.len() < 2 {
+        problems.push(
+            &format!("walls[{i}].path"),
+            format!("a path needs at least 2 points, found {}", path.len()),
+        );
+    }
+    for (k, p) in path.iter().enumerate() {
+        check_point(&format!("walls[{i}].path[{k}]"), *p, map, problems);
+    }
+    if !TEMPLATE_SCALES.contains(&scale) {
+        let (lo, hi) = (TEMPLATE_SCALES.start(), TEMPLATE_SCALES.end());
+        problems.push(&format!("walls[{i}].scale"), format!("{scale} is outside {lo}..={hi}"));
     }
 }
 

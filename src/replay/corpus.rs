@@ -23,8 +23,8 @@ use super::error::ReplayError;
 use super::format::{CHECKPOINT_FRAMES, Replay};
 use super::load::open;
 use super::record::header_for;
-use super::snapshot::write_atomically;
 use super::verify::{VerifyOpts, verify};
+use crate::files::write_atomically;
 use crate::game::Game;
 use crate::sim::MaterialTable;
 

@@ -9,6 +9,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::error::ReplayError;
+use crate::files::write_atomically;
 use crate::game::{Game, GameState};
 
 const MAGIC: &[u8] = b"magmaflow-snapshot\n";
@@ -69,14 +70,6 @@ impl Snapshot {
             std::fs::read(path).map_err(|e| ReplayError::whole(&file, format!("cannot read: {e}")))?;
         Snapshot::from_bytes(&bytes, &file)
     }
-}
-
-/// Writes `bytes` to `path` through `path.tmp` and a rename.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(&tmp, path)
 }
 
 /// The state as text, one line per entity and per particle slot, every float exactly (`{:?}`

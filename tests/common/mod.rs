@@ -158,3 +158,11 @@ fn numbers(line: &str) -> Vec<std::ops::Range<usize>> {
     }
     out
 }
+
+/// A scratch folder for one test (emptied if it is there from an earlier run).
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("magmaflow-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
