@@ -17,6 +17,7 @@ use magmaflow::level::Level;
 use magmaflow::render::{Renderer, write_png};
 use magmaflow::sim::MaterialTable;
 use magmaflow::sim::bench as sim_bench;
+use magmaflow::sim::bench_physics;
 
 /// The level `play` opens when none is named.
 const DEFAULT_LEVEL: &str = "levels/01_water_cave.ron";
@@ -118,8 +119,9 @@ struct BenchArgs {
     #[arg(long, value_delimiter = ',')]
     particles: Option<Vec<usize>>,
     /// Only these scenes (sim), e.g. `--scenes small_level,lake`: dam_break, column,
-    /// mixing, small_level, heat, reacting, lake, tanks (default all; `--quick`: the first
-    /// five).
+    /// mixing, small_level, heat, reacting, lake, tanks, and against physics hydrostatic,
+    /// torricelli, ballistic (default all; `--quick`: all but reacting, lake and tanks, and
+    /// those against physics at the default setting only).
     #[arg(long, value_delimiter = ',')]
     scenes: Option<Vec<String>>,
 }
@@ -316,30 +318,40 @@ fn bench(args: BenchArgs, materials: &Materials) -> ExitCode {
             }
             // `--quick` leaves out the long runs (the reacting scene's 1,800 ticks, the lake's
             // 30 s) unless they are named.
-            let quick_scenes = ["dam_break", "column", "mixing", "small_level", "heat"];
+            let quick_scenes = [
+                "dam_break",
+                "column",
+                "mixing",
+                "small_level",
+                "heat",
+                "hydrostatic",
+                "torricelli",
+                "ballistic",
+            ];
             let default_scenes = if quick { quick_scenes.map(String::from).to_vec() } else { Vec::new() };
             opts.scenes = scenes.unwrap_or(default_scenes);
             let rows = sim_bench::run(&opts);
-            report(&rows, json, || sim_bench::format_table(&rows))
+            let physics = physics_bench(&opts.scenes, quick, opts.threads.iter().copied().max().unwrap_or(2));
+            report_both(&rows, &physics, json, || {
+                let step = (!rows.is_empty())
+                    .then(|| format!("## The particle step\n\n{}", sim_bench::format_table(&rows)));
+                let against = (!physics.is_empty()).then(|| {
+                    format!("## Error against physics\n\n{}", bench_physics::format_table(&physics))
+                });
+                [step, against].into_iter().flatten().collect::<Vec<_>>().join("\n")
+            })
         }
         BenchTarget::Field => {
             let (sizes, runs) = if quick { (vec![256, 1024], 5) } else { (vec![256, 512, 1024], 20) };
             let rows = field_bench::run(&sizes, &threads, runs);
             let window = field_window_bench(&threads, runs);
-            if json {
-                let all: Vec<serde_json::Value> = rows
-                    .iter()
-                    .filter_map(|r| serde_json::to_value(r).ok())
-                    .chain(window.iter().filter_map(|r| serde_json::to_value(r).ok()))
-                    .collect();
-                report(&all, true, String::new)
-            } else {
-                Ok(format!(
+            report_both(&rows, &window, json, || {
+                format!(
                     "## Distance-field methods (median of {runs} runs; errors against the unclamped exact field)\n\n{}\n## Windowed update on the 1024² cave map against a full recompute\n\n{}",
                     field_bench::format_table(&rows),
                     field_bench::format_window_table(&window)
-                ))
-            }
+                )
+            })
         }
         BenchTarget::Game | BenchTarget::Replay => {
             let Some(table) = materials.load() else { return ExitCode::from(2) };
@@ -398,6 +410,33 @@ fn report<T: serde::Serialize>(
     } else {
         Ok(table())
     }
+}
+
+/// Two kinds of rows as one JSON array, or their tables.
+fn report_both<A: serde::Serialize, B: serde::Serialize>(
+    a: &[A],
+    b: &[B],
+    json: bool,
+    tables: impl FnOnce() -> String,
+) -> Result<String, String> {
+    fn values<T: serde::Serialize>(rows: &[T]) -> impl Iterator<Item = serde_json::Value> + '_ {
+        rows.iter().filter_map(|r| serde_json::to_value(r).ok())
+    }
+    let all: Vec<serde_json::Value> = if json { values(a).chain(values(b)).collect() } else { Vec::new() };
+    report(&all, json, tables)
+}
+
+/// The scenes measured against physics among `scenes` (all when it is empty): at the default
+/// setting with `--quick`, else at every setting of the sweep; on the most threads asked for
+/// (the throw runs on one).
+fn physics_bench(scenes: &[String], quick: bool, threads: usize) -> Vec<bench_physics::PhysicsRow> {
+    let names = ["hydrostatic", "torricelli", "ballistic"];
+    let wanted: Vec<String> = scenes.iter().filter(|s| names.contains(&s.as_str())).cloned().collect();
+    if !scenes.is_empty() && wanted.is_empty() {
+        return Vec::new();
+    }
+    let knobs = if quick { vec![bench_physics::Knob::DEFAULT] } else { bench_physics::Knob::sweep() };
+    bench_physics::run(&wanted, &knobs, threads)
 }
 
 /// `levels/*.ron`, sorted.

@@ -210,6 +210,17 @@ fn bench_sim_runs_the_particle_counts_asked_for() {
         }
     }
     assert!(rows.as_array().unwrap().iter().all(|r| r["threads"] == 1));
+    // The scenes against physics at the default setting: a throw on its closed form, a column
+    // shorter than its rest packing.
+    let row = |scene: &str| rows.as_array().unwrap().iter().find(|r| r["scene"] == scene).cloned();
+    let error =
+        |scene: &str, k: usize| row(scene).unwrap_or_else(|| panic!("no {scene}"))["errors"][k][1].as_f64();
+    assert!(
+        error("ballistic, 1/60 s ticks", 0).is_some_and(|e| e < 0.1),
+        "{:?}",
+        row("ballistic, 1/60 s ticks")
+    );
+    assert!(error("hydrostatic 100 layers", 1).is_some_and(|e| (-0.5..0.0).contains(&e)));
 }
 
 fn stdout(out: &Output) -> String {

@@ -43,6 +43,23 @@ fn varying_time_steps_reproduce_constant_acceleration() {
     assert!(err <= 1e-6, "relative position error {err:e} with varying steps");
 }
 
+#[test]
+fn a_velocity_given_after_the_substeps_change_is_kept() {
+    // Stored displacements are per the last substep; a spawn between a change of substeps and
+    // the next step once gave 2 substeps 1.4 and 8 substeps half the speed asked for.
+    for substeps in [2, 4, 8] {
+        let mut s = scenes::empty("throw", 400, 300, SimConfig::serial(), 1);
+        let c = s.world.config_mut();
+        (c.substeps, c.gravity) = (substeps, Vec2::ZERO);
+        let h = s.world.spawn(mat("water"), Vec2::new(40.0, 150.0), Vec2::new(60.0, 0.0)).unwrap();
+        for _ in 0..60 {
+            s.world.step();
+        }
+        let x = s.world.position(h).unwrap().x;
+        assert!((x - 100.0).abs() < 1e-3, "{substeps} substeps: at x = {x} after 1 s at 60 px/s from 40");
+    }
+}
+
 /// Mean bias of the particles whose height rank falls in [lo, hi) of the column (0 = top).
 fn band_bias(w: &ParticleWorld, lo: f32, hi: f32) -> f32 {
     let mut ys: Vec<(f32, f32)> = w.positions().iter().zip(w.biases()).map(|(p, b)| (p.y, *b)).collect();

@@ -16,7 +16,7 @@ impl ParticleWorld {
 
     /// Velocity of slot `i` in px per tick.
     pub fn velocity_per_tick(&self, i: usize) -> Vec2 {
-        self.state.particles.vel[i] * self.config.substeps.max(1) as f32
+        self.state.particles.vel[i] * (self.config.tick_dt() / self.state.dt_prev)
     }
 
     /// Root-mean-square speed of free particles, in particle diameters per tick.
@@ -80,7 +80,7 @@ impl ParticleWorld {
     /// Kinetic + potential energy of free particles (potential measured from y = 0 down).
     pub fn mechanical_energy(&self) -> f64 {
         let p = &self.state.particles;
-        let dt = (self.config.tick_dt() / self.config.substeps.max(1) as f32) as f64;
+        let dt = self.state.dt_prev as f64;
         self.free()
             .map(|i| {
                 let m = self.table.get(p.material[i]);

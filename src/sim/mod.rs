@@ -5,6 +5,7 @@
 //! Imports only `crate::field` and `crate::files`; no ECS, no GPU.
 
 pub mod bench;
+pub mod bench_physics;
 mod blast;
 mod compact;
 pub mod config;

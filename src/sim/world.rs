@@ -122,9 +122,11 @@ impl ParticleWorld {
         }
     }
 
-    /// The substep length of the next step.
-    pub(crate) fn substep_dt(&self) -> f32 {
-        self.config.tick_dt() / self.config.substeps.max(1) as f32
+    /// The substep length the stored displacements are measured in: the last substep's (the
+    /// integrator rescales them to the next one's, so a velocity given now must be in its units,
+    /// whatever the substeps or tick length are set to next).
+    pub(crate) fn displacement_dt(&self) -> f32 {
+        self.state.dt_prev
     }
 
     fn push(
@@ -179,7 +181,7 @@ impl ParticleWorld {
         if !(pos.is_finite() && vel.is_finite() && temperature.is_finite()) {
             return Err(SpawnError::NotFinite);
         }
-        let dt = self.substep_dt();
+        let dt = self.displacement_dt();
         // Consistent Verlet start (NUMERICS): x_prev = x0 - v0 dt + a dt² / 2, stored as the
         // displacement x0 - x_prev.
         let disp = if m.rigid {
@@ -340,7 +342,7 @@ impl ParticleWorld {
         if blasts.is_empty() {
             return;
         }
-        let dt = self.substep_dt();
+        let dt = self.displacement_dt();
         blast::apply_blasts(&mut self.state.particles, &self.table, &blasts, dt, self.config.parallelism);
     }
 
