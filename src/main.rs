@@ -120,7 +120,7 @@ struct BenchArgs {
     particles: Option<Vec<usize>>,
     /// Only these scenes (sim), e.g. `--scenes small_level,lake`: dam_break, column,
     /// mixing, small_level, heat, reacting, lake, tanks, and against physics hydrostatic,
-    /// torricelli, ballistic (default all; `--quick`: all but reacting, lake and tanks, and
+    /// torricelli, conduction, ballistic (default all; `--quick`: all but reacting, lake and tanks, and
     /// those against physics at the default setting only).
     #[arg(long, value_delimiter = ',')]
     scenes: Option<Vec<String>>,
@@ -430,7 +430,7 @@ fn report_both<A: serde::Serialize, B: serde::Serialize>(
 /// setting with `--quick`, else at every setting of the sweep; on the most threads asked for
 /// (the throw runs on one).
 fn physics_bench(scenes: &[String], quick: bool, threads: usize) -> Vec<bench_physics::PhysicsRow> {
-    let names = ["hydrostatic", "torricelli", "ballistic"];
+    let names = ["hydrostatic", "torricelli", "conduction", "ballistic"];
     let wanted: Vec<String> = scenes.iter().filter(|s| names.contains(&s.as_str())).cloned().collect();
     if !scenes.is_empty() && wanted.is_empty() {
         return Vec::new();

@@ -2,13 +2,16 @@
 //! known): a resting water column of 25 to 200 layers (the volume the bottom loses against the
 //! top, the incompressibility error the radius bias exists to fix, and the surface against the
 //! uncompressed height), a tank draining through a hole (the jet against Torricelli's
-//! √(2gh), the drain time against the ideal orifice's), and a projectile against its closed
-//! form at fixed and varying tick lengths; each at every substep count and radius-bias rate of
-//! the sweep, with the ms per frame.
+//! √(2gh), the drain time against the ideal orifice's), two water blocks at 80 and 20 °C side
+//! by side (the gap's decay against the exponential of the conductance model across their
+//! interface, and the heat kept), and a projectile against its closed form at fixed and
+//! varying tick lengths; each at every substep count and radius-bias rate of the sweep, with
+//! the ms per frame.
 
+use super::Handle;
 use super::bench::{in_pool, median};
 use super::config::SimConfig;
-use super::scenes::{self, R, ROW, Scene, mat};
+use super::scenes::{self, R, ROW, Scene, WALL, mat};
 use crate::field::Rect;
 use glam::{DVec2, Vec2};
 use serde::Serialize;
@@ -60,7 +63,7 @@ impl Knob {
     }
 }
 
-/// The named scenes among `wanted` (all three when empty) at each of `knobs`, on `threads`.
+/// The named scenes among `wanted` (all four when empty) at each of `knobs`, on `threads`.
 pub fn run(wanted: &[String], knobs: &[Knob], threads: usize) -> Vec<PhysicsRow> {
     let wants = |s: &str| wanted.is_empty() || wanted.iter().any(|w| w == s);
     let mut rows = Vec::new();
@@ -70,6 +73,9 @@ pub fn run(wanted: &[String], knobs: &[Knob], threads: usize) -> Vec<PhysicsRow>
         }
         if wants("torricelli") {
             rows.push(in_pool(threads, || torricelli(knob)));
+        }
+        if wants("conduction") {
+            rows.push(in_pool(threads, || conduction(knob)));
         }
         if wants("ballistic") {
             rows.push(ballistic(knob, false));
@@ -184,6 +190,71 @@ fn jet_speed(s: &Scene, wall_x: f32, floor: f32) -> Option<f64> {
         .map(|(p, q)| (p.x - q.x) as f64 / dt)
         .collect();
     (!speeds.is_empty()).then(|| speeds.iter().sum::<f64>() / speeds.len() as f64)
+}
+
+/// Two water columns one particle wide and 40 high side by side between walls, the left at
+/// 80 °C and the right at 20 °C, until the gap is a tenth of its first: the decay rate of the gap between their mean
+/// temperatures against the exponential of the exchange model across their interface (`heat.rs`:
+/// the pairs that straddle it, each `k w`, w = 1 - d / reach, over both columns' heat
+/// capacities, the pairs taken each tick; lumped, as if each column were at one temperature,
+/// which the hex packing does not quite keep: every other particle of a column has one
+/// neighbour across instead of three), and the heat gained or lost against the heat that moved.
+fn conduction(knob: Knob) -> PhysicsRow {
+    let width = scenes::hex_width(2).ceil() as u32 + 2 * WALL;
+    let mut s = scenes::empty("conduction", width, 180, SimConfig::default(), 100);
+    knob.apply(s.world.config_mut());
+    let (water, x0, floor) = (mat("water"), s.interior.x0 as f32 + R, s.interior.y1 as f32 - R);
+    scenes::hex_block(&mut s.world, water, x0, floor, 1, 40, Some(80.0));
+    let hot: Vec<_> = (0..s.world.len()).filter_map(|k| s.world.handle_at(k)).collect();
+    scenes::hex_block(&mut s.world, water, x0 + 2.0 * R, floor, 1, 40, Some(20.0));
+    let cold: Vec<_> =
+        (0..s.world.len()).filter_map(|k| s.world.handle_at(k)).filter(|h| !hot.contains(h)).collect();
+    let table = s.world.table();
+    let m = table.get(water);
+    let capacity = (m.mass * m.heat_capacity) as f64;
+    let cut = 2.0 * m.radius * (1.0 + s.world.config().bias_max);
+    let k = table.conductance(water, water) as f64;
+    let at = |s: &Scene, h| s.world.position(h).expect("water stays");
+    // The interface's conductance: every straddling pair within the reach, weighted.
+    let interface = |s: &Scene| -> f64 {
+        let pairs = hot.iter().flat_map(|&a| cold.iter().map(move |&b| (a, b)));
+        pairs
+            .map(|(a, b)| at(s, a).distance(at(s, b)))
+            .filter(|&d| d < cut)
+            .map(|d| k * (1.0 - d / cut) as f64)
+            .sum()
+    };
+    let mut g_sum = 0.0;
+    let per_capacity = 1.0 / (hot.len() as f64 * capacity) + 1.0 / (cold.len() as f64 * capacity);
+    let mean = |s: &Scene, hs: &[Handle]| {
+        hs.iter().map(|&h| s.world.temperatures()[s.world.slot(h).expect("kept")] as f64).sum::<f64>()
+            / hs.len() as f64
+    };
+    let (gap0, heat0, hot0) = (mean(&s, &hot) - mean(&s, &cold), s.world.total_heat(), mean(&s, &hot));
+    // Until the gap falls to a tenth (or 10 s): past that it nears the heat stage's quiet
+    // threshold (a hundredth of a degree), below which pairs are left out.
+    let (mut ms, mut gap) = (Vec::new(), gap0);
+    while gap > 0.1 * gap0 && ms.len() < 600 {
+        g_sum += interface(&s);
+        ms.push(timed_step(&mut s));
+        gap = mean(&s, &hot) - mean(&s, &cold);
+    }
+    let rate = (gap0 / gap).ln() / (ms.len() as f64 * s.world.config().tick_dt() as f64);
+    // The columns settle as they exchange: the model's rate with the interface of each tick.
+    let predicted = g_sum / ms.len() as f64 * per_capacity;
+    let moved = hot.len() as f64 * capacity * (hot0 - mean(&s, &hot));
+    PhysicsRow {
+        scene: "conduction".into(),
+        knob: knob.name(),
+        particles: s.world.len(),
+        threads: 1,
+        substeps: knob.substeps,
+        ms_per_frame: median(ms),
+        errors: vec![
+            ("gap decay rate vs interface model".into(), rate / predicted - 1.0),
+            ("heat gained vs heat moved".into(), (s.world.total_heat() - heat0) / moved),
+        ],
+    }
 }
 
 /// A particle thrown up and across under a weak gravity for 600 ticks (so it stays below the
