@@ -332,7 +332,8 @@ fn bench(args: BenchArgs, materials: &Materials) -> ExitCode {
             opts.scenes = scenes.unwrap_or(default_scenes);
             let rows = sim_bench::run(&opts);
             let physics = physics_bench(&opts.scenes, quick, opts.threads.iter().copied().max().unwrap_or(2));
-            report_both(&rows, &physics, json, || {
+            let all = [json_rows(&rows), json_rows(&physics)].concat();
+            report(&all, json, || {
                 let step = (!rows.is_empty())
                     .then(|| format!("## The particle step\n\n{}", sim_bench::format_table(&rows)));
                 let against = (!physics.is_empty()).then(|| {
@@ -345,11 +346,15 @@ fn bench(args: BenchArgs, materials: &Materials) -> ExitCode {
             let (sizes, runs) = if quick { (vec![256, 1024], 5) } else { (vec![256, 512, 1024], 20) };
             let rows = field_bench::run(&sizes, &threads, runs);
             let window = field_window_bench(&threads, runs);
-            report_both(&rows, &window, json, || {
+            let threads_most = threads.iter().copied().max().unwrap_or(2);
+            let penetration = sim_bench::field_penetration(threads_most);
+            let all = [json_rows(&rows), json_rows(&window), json_rows(&penetration)].concat();
+            report(&all, json, || {
                 format!(
-                    "## Distance-field methods (median of {runs} runs; errors against the unclamped exact field)\n\n{}\n## Windowed update on the 1024² cave map against a full recompute\n\n{}",
+                    "## Distance-field methods (median of {runs} runs; errors against the unclamped exact field)\n\n{}\n## Windowed update on the 1024² cave map against a full recompute\n\n{}\n## Wall penetration on each method's field, {threads_most} threads\n\n{}",
                     field_bench::format_table(&rows),
-                    field_bench::format_window_table(&window)
+                    field_bench::format_window_table(&window),
+                    sim_bench::format_penetration_table(&penetration)
                 )
             })
         }
@@ -412,18 +417,9 @@ fn report<T: serde::Serialize>(
     }
 }
 
-/// Two kinds of rows as one JSON array, or their tables.
-fn report_both<A: serde::Serialize, B: serde::Serialize>(
-    a: &[A],
-    b: &[B],
-    json: bool,
-    tables: impl FnOnce() -> String,
-) -> Result<String, String> {
-    fn values<T: serde::Serialize>(rows: &[T]) -> impl Iterator<Item = serde_json::Value> + '_ {
-        rows.iter().filter_map(|r| serde_json::to_value(r).ok())
-    }
-    let all: Vec<serde_json::Value> = if json { values(a).chain(values(b)).collect() } else { Vec::new() };
-    report(&all, json, tables)
+/// Rows as JSON values, to print several kinds as one array.
+fn json_rows<T: serde::Serialize>(rows: &[T]) -> Vec<serde_json::Value> {
+    rows.iter().filter_map(|r| serde_json::to_value(r).ok()).collect()
 }
 
 /// The scenes measured against physics among `scenes` (all when it is empty): at the default

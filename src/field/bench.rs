@@ -150,6 +150,12 @@ fn runners(walls: &WallMap) -> Vec<Runner<'_>> {
     out
 }
 
+/// Each method's field of `walls` (the GPU's aside), in table order: for measuring what its
+/// errors do to the particles (`sim::bench::field_penetration`).
+pub fn fields(walls: &WallMap) -> Vec<(String, SignedField)> {
+    runners(walls).into_iter().filter_map(|(name, mut compute)| compute(true).map(|f| (name, f))).collect()
+}
+
 /// Every method on the cave and synthetic maps at each size and thread count.
 pub fn run(sizes: &[u32], threads: &[usize], runs: usize) -> Vec<FieldBenchRow> {
     let gpu = GpuJfa::new(false).map_err(|e| eprintln!("field bench: no GPU row ({e})")).ok();

@@ -228,6 +228,78 @@ fn sweep(opts: &BenchOpts) -> Vec<SimBenchRow> {
     rows
 }
 
+/// What a distance-field method's errors do to the particles.
+#[derive(Clone, Debug, Serialize)]
+pub struct PenetrationRow {
+    pub scene: String,
+    pub method: String,
+    pub particles: usize,
+    pub ticks: usize,
+    /// The deepest any particle lay inside a wall, measured on the exact field (px), over the
+    /// run's every tenth tick.
+    pub max_penetration_px: f32,
+}
+
+/// Ticks each scene runs on each method's field.
+const PENETRATION_TICKS: usize = 300;
+
+/// The 32,768-particle dam break (straight walls) and the small level (level 1's slanted cave
+/// walls, the ship flying) run on each field method's field of their walls: how deep a
+/// particle gets into a wall, measured on the exact field (the error a player would see).
+pub fn field_penetration(threads: usize) -> Vec<PenetrationRow> {
+    type Make = fn() -> Scene;
+    let scenes: [(&str, Make); 2] =
+        [("dam_break 32768", || scenes::dam_break(32_768)), ("small_level", scenes::small_level)];
+    let mut rows = Vec::new();
+    for (scene, make) in scenes {
+        let walls = make().world.walls().clone();
+        let exact = crate::field::SignedField::exact(&walls);
+        for (method, field) in crate::field::bench::fields(&walls) {
+            let mut s = make();
+            s.world.replace_field(field);
+            let worst = in_pool(threads, || deepest_over_run(&mut s, &exact));
+            let (particles, ticks) = (s.world.len(), PENETRATION_TICKS);
+            rows.push(PenetrationRow {
+                scene: scene.into(),
+                method,
+                particles,
+                ticks,
+                max_penetration_px: worst,
+            });
+        }
+    }
+    rows
+}
+
+/// Runs `s` for `PENETRATION_TICKS`; the deepest a particle lay in a wall of `exact`, every
+/// tenth tick.
+fn deepest_over_run(s: &mut Scene, exact: &crate::field::SignedField) -> f32 {
+    let mut worst = 0.0f32;
+    for tick in 1..=PENETRATION_TICKS {
+        s.step();
+        if tick % 10 == 0 {
+            let (w, pos) = (&s.world, s.world.positions());
+            let free = (0..pos.len()).map(|k| (k, w.table().get(w.material_ids()[k])));
+            let inside = free.filter(|(_, m)| m.phase != super::Phase::Interactor);
+            let depth = inside.filter_map(|(k, m)| exact.push_out(pos[k], m.radius)).map(|po| po.depth);
+            worst = depth.fold(worst, f32::max);
+        }
+    }
+    worst
+}
+
+pub fn format_penetration_table(rows: &[PenetrationRow]) -> String {
+    let mut out = String::from(
+        "| scene | method | particles | ticks | deepest in a wall (px, on the exact field) |\n|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let (scene, method, n, ticks, depth) =
+            (&r.scene, &r.method, r.particles, r.ticks, r.max_penetration_px);
+        out.push_str(&format!("| {scene} | {method} | {n} | {ticks} | {depth:.3} |\n"));
+    }
+    out
+}
+
 pub fn format_table(rows: &[SimBenchRow]) -> String {
     let mut out = String::from(
         "| scene | knob | particles | threads | substeps | ms/frame | grid | contact | heat | integrate | react | compact | events | rms speed (d/tick) | min pair (d) | wall pen (px) | energy drift | asleep | height vs rest |\n",

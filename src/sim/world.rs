@@ -418,6 +418,14 @@ impl ParticleWorld {
         self.wake_all();
     }
 
+    /// Collides against `field`, a field of the same walls computed another way (the field
+    /// benchmark measures what each method's errors do to the particles).
+    pub fn replace_field(&mut self, field: SignedField) {
+        self.tiles = Tiles::new(&field);
+        self.field = field;
+        self.wake_all();
+    }
+
     /// Wakes every sleeping particle (walls changed under them).
     fn wake_all(&mut self) {
         sleep::wake_all(&mut self.state.particles);
