@@ -64,6 +64,10 @@ proptest! {
         if let Ok(snap) = Snapshot::from_bytes(&bytes, "m.snap")
             && game.restore(&snap.state).is_ok()
         {
+            // A damaged state may be nonsense physically (a wall pixel appearing under a
+            // particle): stepping it must not crash, and the validation records what it finds
+            // instead of stopping the test.
+            game.set_validation(true);
             for _ in 0..3 {
                 game.step(InputFrame::NEUTRAL);
             }
