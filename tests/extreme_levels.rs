@@ -49,8 +49,8 @@ fn a_pool_at_the_smallest_spacing_spreads_over_the_floor_and_stays_valid() {
 #[test]
 fn the_fastest_emitter_into_a_closed_chamber_fills_it_and_blocks() {
     let game = survives("slot_emitter", 10_000);
-    // The 224 x 184 px chamber holds about 2,970 particles at rest; unblocked, the emitter would
-    // fill the world's 65,536 within 400 ticks.
+    // The 224 x 184 px chamber holds about 2,970 particles at rest; a nozzle that never blocked
+    // would go on packing it until the world's 65,536 were spawned.
     let n = game.particles().len();
     assert!((3_000..9_000).contains(&n), "{n} particles in the chamber");
     assert_eq!(game.particles().refused_spawns(), 0);

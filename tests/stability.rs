@@ -45,8 +45,8 @@ fn varying_time_steps_reproduce_constant_acceleration() {
 
 #[test]
 fn a_velocity_given_after_the_substeps_change_is_kept() {
-    // Stored displacements are per the last substep; a spawn between a change of substeps and
-    // the next step once gave 2 substeps 1.4 and 8 substeps half the speed asked for.
+    // Stored displacements are per the last substep, so a spawn between a change of substeps
+    // and the next step must be measured in that substep's length too.
     for substeps in [2, 4, 8] {
         let mut s = scenes::empty("throw", 400, 300, SimConfig::serial(), 1);
         let c = s.world.config_mut();

@@ -93,9 +93,11 @@ fn level_with(walls: &str, templates: &Templates) -> Result<Level, LevelErrors> 
     Level::parse_with(&text, "t.ron", &common::materials(), templates)
 }
 
-/// A folder of template files.
+/// A folder of template files (one of its own each call: the tests run side by side).
 fn folder(files: &[(&str, &str)]) -> Templates {
-    let dir = common::scratch(&format!("templates-{}", files.len()));
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = common::scratch(&format!("templates-{n}"));
     for (name, text) in files {
         std::fs::write(dir.join(format!("{name}.ron")), text).unwrap();
     }
@@ -141,7 +143,7 @@ fn a_missing_cyclic_deep_mismatched_or_jointless_template_is_an_error_at_the_wal
     );
     let cycle = error_of(&set(vec![one("a", "\"b\""), one("b", "\"c\""), one("c", "\"a\"")]));
     assert!(cycle.contains("template \"a\" includes itself (a -> b -> c -> a)"), "{cycle}");
-    // a -> t1 -> t2 -> ... -> t9.
+    // Ten templates, each including the next: two more than the nesting allows.
     let names: Vec<String> =
         std::iter::once("a".to_string()).chain((1..10).map(|k| format!("t{k}"))).collect();
     let next = |k: usize| names.get(k + 1).map_or(String::new(), |m| format!("{m:?}"));

@@ -8,7 +8,7 @@ pub struct Editor {
     level: LevelFile,
     undo: Vec<LevelFile>,
     redo: Vec<LevelFile>,
-    /// The layout as last loaded or saved: anything else is unsaved work.
+    /// The layout as loaded: anything else is unsaved work.
     saved: LevelFile,
 }
 
@@ -47,13 +47,8 @@ impl Editor {
         Ok(())
     }
 
-    /// Whether the level differs from the one last loaded or saved.
+    /// Whether the level differs from the one loaded.
     pub fn is_dirty(&self) -> bool {
         self.level != self.saved
-    }
-
-    /// Marks the level as saved.
-    pub fn saved(&mut self) {
-        self.saved = self.level.clone();
     }
 }

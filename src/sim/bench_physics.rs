@@ -31,6 +31,29 @@ pub struct PhysicsRow {
     pub errors: Vec<(String, f64)>,
 }
 
+impl PhysicsRow {
+    /// A row at `knob` on one thread (`run` sets the threads of the scenes it ran on more).
+    fn new(
+        scene: impl Into<String>,
+        knob: Knob,
+        particles: usize,
+        ms: Vec<f64>,
+        errors: Vec<(&str, f64)>,
+    ) -> Self {
+        let errors = errors.into_iter().map(|(name, e)| (name.to_string(), e)).collect();
+        let (knob_name, substeps) = (knob.name(), knob.substeps);
+        PhysicsRow {
+            scene: scene.into(),
+            knob: knob_name,
+            particles,
+            threads: 1,
+            substeps,
+            ms_per_frame: median(ms),
+            errors,
+        }
+    }
+}
+
 /// A setting of the sweep: substeps and the bias's expansion rate (its contraction is four times).
 #[derive(Clone, Copy, Debug)]
 pub struct Knob {
@@ -109,18 +132,16 @@ fn hydrostatic(layers: usize, knob: Knob) -> PhysicsRow {
     let (top, bottom) = (room(&ys[..fifth]), room(&ys[ys.len() - fifth..]));
     let rest = s.rest_height.expect("a column has a rest height") as f64;
     let height = s.world.fluid_height(s.interior) as f64;
-    PhysicsRow {
-        scene: format!("hydrostatic {layers} layers"),
-        knob: knob.name(),
-        particles: s.world.len(),
-        threads: 1,
-        substeps: knob.substeps,
-        ms_per_frame: median(ms[ms.len() - 60..].to_vec()),
-        errors: vec![
-            ("bottom volume vs top".into(), bottom / top - 1.0),
-            ("height vs uncompressed".into(), (height - rest) / rest),
+    PhysicsRow::new(
+        format!("hydrostatic {layers} layers"),
+        knob,
+        s.world.len(),
+        ms[ms.len() - 60..].to_vec(),
+        vec![
+            ("bottom volume vs top", bottom / top - 1.0),
+            ("height vs uncompressed", (height - rest) / rest),
         ],
-    }
+    )
 }
 
 /// Tank width, px, and the hole's height at the foot of its right wall.
@@ -161,20 +182,18 @@ fn torricelli(knob: Knob) -> PhysicsRow {
     }
     let jet = ratios.iter().sum::<f64>() / ratios.len().max(1) as f64;
     let left = head(&s).max(0.0) / h0;
-    PhysicsRow {
-        scene: "torricelli".into(),
-        knob: knob.name(),
-        particles: s.world.len(),
-        threads: 1,
-        substeps: knob.substeps,
-        ms_per_frame: median(ms),
-        errors: vec![
-            ("jet vs sqrt(2gh)".into(), jet - 1.0),
+    PhysicsRow::new(
+        "torricelli",
+        knob,
+        s.world.len(),
+        ms,
+        vec![
+            ("jet vs sqrt(2gh)", jet - 1.0),
             // NaN: it did not drain within three times the ideal time.
-            ("drain time vs ideal orifice".into(), drained.map_or(f64::NAN, |t| t / ideal - 1.0)),
-            ("head left at the end".into(), left),
+            ("drain time vs ideal orifice", drained.map_or(f64::NAN, |t| t / ideal - 1.0)),
+            ("head left at the end", left),
         ],
-    }
+    )
 }
 
 /// The mean horizontal speed (px/s) of the particles in the hole, if any are there.
@@ -243,18 +262,16 @@ fn conduction(knob: Knob) -> PhysicsRow {
     // The columns settle as they exchange: the model's rate with the interface of each tick.
     let predicted = g_sum / ms.len() as f64 * per_capacity;
     let moved = hot.len() as f64 * capacity * (hot0 - mean(&s, &hot));
-    PhysicsRow {
-        scene: "conduction".into(),
-        knob: knob.name(),
-        particles: s.world.len(),
-        threads: 1,
-        substeps: knob.substeps,
-        ms_per_frame: median(ms),
-        errors: vec![
-            ("gap decay rate vs interface model".into(), rate / predicted - 1.0),
-            ("heat gained vs heat moved".into(), (s.world.total_heat() - heat0) / moved),
+    PhysicsRow::new(
+        "conduction",
+        knob,
+        s.world.len(),
+        ms,
+        vec![
+            ("gap decay rate vs interface model", rate / predicted - 1.0),
+            ("heat gained vs heat moved", (s.world.total_heat() - heat0) / moved),
         ],
-    }
+    )
 }
 
 /// A particle thrown up and across under a weak gravity for 600 ticks (so it stays below the
@@ -279,15 +296,7 @@ fn ballistic(knob: Knob, varying: bool) -> PhysicsRow {
         worst = worst.max(got.distance(exact));
     }
     let how = if varying { "varying ticks" } else { "1/60 s ticks" };
-    PhysicsRow {
-        scene: format!("ballistic, {how}"),
-        knob: knob.name(),
-        particles: 1,
-        threads: 1,
-        substeps: knob.substeps,
-        ms_per_frame: median(ms),
-        errors: vec![("largest position error (px)".into(), worst)],
-    }
+    PhysicsRow::new(format!("ballistic, {how}"), knob, 1, ms, vec![("largest position error (px)", worst)])
 }
 
 pub fn format_table(rows: &[PhysicsRow]) -> String {
