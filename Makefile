@@ -4,7 +4,7 @@
 # Empty: the title screen. `make play LEVEL=levels/02_magma_cave.ron` plays one level.
 LEVEL ?=
 
-.PHONY: play test deps build
+.PHONY: play test deps build charts
 
 deps:
 	@bash scripts/install-deps.sh
@@ -19,3 +19,7 @@ play: build
 # skipping, when there is none.
 test: deps
 	CI=true cargo test --locked --all-targets
+
+# Regenerates the benchmark charts in docs/bench/charts/ (scripts/charts.sh, about ten minutes).
+charts: deps
+	bash scripts/charts.sh

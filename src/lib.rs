@@ -13,6 +13,7 @@ pub mod front;
 pub mod game;
 pub mod input;
 pub mod level;
+pub mod plot;
 pub mod render;
 pub mod replay;
 pub mod rng;

@@ -9,15 +9,12 @@ use clap::{Parser, Subcommand};
 mod cli;
 
 use magmaflow::app::{SceneBuilder, WindowOptions};
-use magmaflow::field::bench as field_bench;
 use magmaflow::front::{Campaign, DataDir, Shell, ShellOptions};
 use magmaflow::game::Game;
 use magmaflow::input::InputFrame;
 use magmaflow::level::Level;
 use magmaflow::render::{Renderer, write_png};
 use magmaflow::sim::MaterialTable;
-use magmaflow::sim::bench as sim_bench;
-use magmaflow::sim::bench_physics;
 
 /// The level `play` opens when none is named.
 const DEFAULT_LEVEL: &str = "levels/01_water_cave.ron";
@@ -90,55 +87,11 @@ enum Command {
         size: String,
     },
     /// Run the named benchmark scenes and print speed against error (reported, never asserted).
-    Bench(BenchArgs),
+    Bench(cli::bench::BenchArgs),
     /// The stage editor: apply editor commands to a level headless and save it.
     Edit(cli::edit::EditArgs),
     /// Validate a level file; prints `file:line:col: field.path: reason` and exits 2 when bad.
     CheckLevel { file: PathBuf },
-}
-
-/// `magmaflow bench`'s arguments.
-#[derive(clap::Args)]
-struct BenchArgs {
-    what: BenchTarget,
-    /// Print one JSON array of row objects instead of the tables.
-    #[arg(long)]
-    json: bool,
-    /// Frames (render) to time per scene after a warm-up.
-    #[arg(long, default_value_t = 10)]
-    frames: u32,
-    /// A short run: the smallest size, two threads, no accuracy sweep.
-    #[arg(long)]
-    quick: bool,
-    /// Thread counts to run (sim and field), e.g. `--threads 1` or `--threads 1,2`;
-    /// default 1,2 (`--quick`: 2).
-    #[arg(long, value_delimiter = ',')]
-    threads: Option<Vec<usize>>,
-    /// Particle counts of the dam break and the column (sim), e.g. `--particles 131072`;
-    /// default 32768,131072 (`--quick`: 32768).
-    #[arg(long, value_delimiter = ',')]
-    particles: Option<Vec<usize>>,
-    /// Only these scenes (sim), e.g. `--scenes small_level,lake`: dam_break, column,
-    /// mixing, small_level, heat, reacting, lake, tanks, and against physics hydrostatic,
-    /// torricelli, conduction, ballistic (default all; `--quick`: all but reacting, lake and tanks, and
-    /// those against physics at the default setting only).
-    #[arg(long, value_delimiter = ',')]
-    scenes: Option<Vec<String>>,
-}
-
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum BenchTarget {
-    /// The particle step: named scenes, thread sweep, accuracy knobs, error figures.
-    Sim,
-    /// Distance fields: every method against exact, and the windowed update.
-    Field,
-    /// The render graph: time per pass at 1280x720 and 1920x1080.
-    Render,
-    /// Headless replay of each shipped level: ticks per second, replay size per minute.
-    Replay,
-    /// Each shipped level played by a pilot that flies and fires: ms per tick, split into the
-    /// particle step, the field updates and the game's other systems.
-    Game,
 }
 
 fn main() -> ExitCode {
@@ -195,7 +148,7 @@ fn main() -> ExitCode {
             let Some((level, table)) = materials.level(&level) else { return ExitCode::from(2) };
             render_frame(&level, table, ticks, &out, &size)
         }
-        Command::Bench(args) => bench(args, &materials),
+        Command::Bench(args) => cli::bench::run(args, || materials.load()),
         Command::Edit(args) => match materials.load() {
             Some(table) => cli::edit::run(args, &table),
             None => ExitCode::from(2),
@@ -300,151 +253,6 @@ fn render_frame(level: &Level, table: MaterialTable, ticks: u64, out: &Path, siz
             ExitCode::FAILURE
         }
     }
-}
-
-fn bench(args: BenchArgs, materials: &Materials) -> ExitCode {
-    let BenchArgs { what, json, frames, quick, threads, particles, scenes } = args;
-    let threads = threads.unwrap_or(if quick { vec![2] } else { vec![1, 2] });
-    let printed = match what {
-        BenchTarget::Sim => {
-            let defaults = sim_bench::BenchOpts { threads, ..Default::default() };
-            let mut opts = if quick {
-                sim_bench::BenchOpts { sizes: vec![32_768], sweep: false, ..defaults }
-            } else {
-                defaults
-            };
-            if let Some(sizes) = particles {
-                opts.sizes = sizes;
-            }
-            // `--quick` leaves out the long runs (the reacting scene's 1,800 ticks, the lake's
-            // 30 s) unless they are named.
-            let quick_scenes = [
-                "dam_break",
-                "column",
-                "mixing",
-                "small_level",
-                "heat",
-                "hydrostatic",
-                "torricelli",
-                "ballistic",
-            ];
-            let default_scenes = if quick { quick_scenes.map(String::from).to_vec() } else { Vec::new() };
-            opts.scenes = scenes.unwrap_or(default_scenes);
-            let rows = sim_bench::run(&opts);
-            let physics = physics_bench(&opts.scenes, quick, opts.threads.iter().copied().max().unwrap_or(2));
-            let all = [json_rows(&rows), json_rows(&physics)].concat();
-            report(&all, json, || {
-                let step = (!rows.is_empty())
-                    .then(|| format!("## The particle step\n\n{}", sim_bench::format_table(&rows)));
-                let against = (!physics.is_empty()).then(|| {
-                    format!("## Error against physics\n\n{}", bench_physics::format_table(&physics))
-                });
-                [step, against].into_iter().flatten().collect::<Vec<_>>().join("\n")
-            })
-        }
-        BenchTarget::Field => {
-            let (sizes, runs) = if quick { (vec![256, 1024], 5) } else { (vec![256, 512, 1024], 20) };
-            let rows = field_bench::run(&sizes, &threads, runs);
-            let window = field_window_bench(&threads, runs);
-            let threads_most = threads.iter().copied().max().unwrap_or(2);
-            let penetration = sim_bench::field_penetration(threads_most);
-            let all = [json_rows(&rows), json_rows(&window), json_rows(&penetration)].concat();
-            report(&all, json, || {
-                format!(
-                    "## Distance-field methods (median of {runs} runs; errors against the unclamped exact field)\n\n{}\n## Windowed update on the 1024² cave map against a full recompute\n\n{}\n## Wall penetration on each method's field, {threads_most} threads\n\n{}",
-                    field_bench::format_table(&rows),
-                    field_bench::format_window_table(&window),
-                    sim_bench::format_penetration_table(&penetration)
-                )
-            })
-        }
-        BenchTarget::Game | BenchTarget::Replay => {
-            let Some(table) = materials.load() else { return ExitCode::from(2) };
-            shipped_levels().and_then(|levels| match what {
-                BenchTarget::Game => {
-                    let rows = cli::bench_game::run(&levels, &table, &threads)?;
-                    report(&rows, json, || cli::bench_game::markdown(&rows))
-                }
-                _ => {
-                    let rows = cli::bench_replay::run(&levels, &table, &threads)?;
-                    report(&rows, json, || cli::bench_replay::markdown(&rows))
-                }
-            })
-        }
-        BenchTarget::Render => magmaflow::render::bench::run(frames, &magmaflow::render::bench::SIZES)
-            .map_err(|e| e.to_string())
-            .and_then(|rows| {
-                let head = rows
-                    .first()
-                    .map(|r| format!("adapter: {}, {frames} timed frames after one warm-up\n\n", r.adapter));
-                report(&rows, json, || head.unwrap_or_default() + &magmaflow::render::bench::markdown(&rows))
-            }),
-    };
-    match printed {
-        Ok(text) => {
-            print!("{text}");
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("magmaflow bench: {e}");
-            ExitCode::FAILURE
-        }
-    }
-}
-
-/// The 8x8, 16x16 and 64x64 melt windows on 1024² at each thread count.
-fn field_window_bench(threads: &[usize], runs: usize) -> Vec<field_bench::WindowBenchRow> {
-    let mut rows = Vec::new();
-    for &t in threads {
-        match rayon::ThreadPoolBuilder::new().num_threads(t).build() {
-            Ok(pool) => rows.extend(pool.install(|| field_bench::run_windowed(1024, &[8, 16, 64], runs))),
-            Err(e) => eprintln!("magmaflow bench: no pool of {t} threads: {e}"),
-        }
-    }
-    rows
-}
-
-/// Rows as one JSON array, or the human table.
-fn report<T: serde::Serialize>(
-    rows: &[T],
-    json: bool,
-    table: impl FnOnce() -> String,
-) -> Result<String, String> {
-    if json {
-        serde_json::to_string_pretty(rows).map(|s| s + "\n").map_err(|e| e.to_string())
-    } else {
-        Ok(table())
-    }
-}
-
-/// Rows as JSON values, to print several kinds as one array.
-fn json_rows<T: serde::Serialize>(rows: &[T]) -> Vec<serde_json::Value> {
-    rows.iter().filter_map(|r| serde_json::to_value(r).ok()).collect()
-}
-
-/// The scenes measured against physics among `scenes` (all when it is empty): at the default
-/// setting with `--quick`, else at every setting of the sweep; on the most threads asked for
-/// (the throw runs on one).
-fn physics_bench(scenes: &[String], quick: bool, threads: usize) -> Vec<bench_physics::PhysicsRow> {
-    let names = ["hydrostatic", "torricelli", "conduction", "ballistic"];
-    let wanted: Vec<String> = scenes.iter().filter(|s| names.contains(&s.as_str())).cloned().collect();
-    if !scenes.is_empty() && wanted.is_empty() {
-        return Vec::new();
-    }
-    let knobs = if quick { vec![bench_physics::Knob::DEFAULT] } else { bench_physics::Knob::sweep() };
-    bench_physics::run(&wanted, &knobs, threads)
-}
-
-/// `levels/*.ron`, sorted.
-fn shipped_levels() -> Result<Vec<PathBuf>, String> {
-    let entries =
-        std::fs::read_dir("levels").map_err(|e| format!("levels/: {e} (run from the repository root)"))?;
-    let mut levels: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "ron"))
-        .collect();
-    levels.sort();
-    Ok(levels)
 }
 
 fn parse_size(text: &str) -> Option<[u32; 2]> {

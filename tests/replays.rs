@@ -115,7 +115,7 @@ fn each_shipped_level_hashes_as_pinned_and_stays_finite_at_tick_600() {
         ("04_magnetic_cave.ron", "d97f08a146b4b2f3"),
         ("05_powder_cave.ron", "2bade32c7831dd21"),
         ("06_floodgates.ron", "b7d264696b88859f"),
-        ("07_magma_flow.ron", "1a37194665d7e71f"),
+        ("07_magma_flow.ron", "519fd550932eed2b"),
         ("08_finale.ron", "ea935ebbb38ba783"),
     ];
     let names: Vec<&str> = pinned.iter().map(|(n, _)| *n).collect();

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use magmaflow::game::Game;
+use magmaflow::game::{Game, Settings, level_materials, pick_settings};
 use magmaflow::input::InputFrame;
 use magmaflow::level::Level;
 use magmaflow::replay::read_replay;
@@ -28,6 +28,13 @@ const CORPUS: &str = "tests/replays";
 pub struct GameBenchRow {
     pub level: String,
     pub threads: usize,
+    /// The substeps picked for the level, and the fixed default's.
+    pub substeps: u32,
+    pub default_substeps: u32,
+    /// Ms per tick (median) at the default, and the share of it the pick saves, %; timed only
+    /// where the pick differs from the default (else the same run).
+    pub default_tick_ms_median: f64,
+    pub saved_percent: f64,
     pub tick_ms_median: f64,
     pub tick_ms_p95: f64,
     pub step_ms_median: f64,
@@ -67,6 +74,11 @@ pub fn run(
         for &t in threads {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build().map_err(|e| e.to_string())?;
             let mut row = pool.install(|| measure(&level, table, t));
+            if row.substeps != row.default_substeps {
+                let default = pool.install(|| measure_at(&level, table, t, true));
+                row.default_tick_ms_median = default.tick_ms_median;
+                row.saved_percent = 100.0 * (1.0 - row.tick_ms_median / default.tick_ms_median.max(1e-9));
+            }
             row.busiest =
                 replay.as_ref().map(|(name, inputs)| pool.install(|| busiest(&level, table, name, inputs)));
             rows.push(row);
@@ -76,7 +88,15 @@ pub fn run(
 }
 
 fn measure(level: &Level, table: &MaterialTable, threads: usize) -> GameBenchRow {
-    let mut game = Game::new(level, table.clone());
+    measure_at(level, table, threads, false)
+}
+
+/// The pilot's ticks on `level` at its picked settings, or at the fixed default.
+fn measure_at(level: &Level, table: &MaterialTable, threads: usize, default: bool) -> GameBenchRow {
+    let cut = level_materials(level, table);
+    let (picked, fixed) = (pick_settings(level, &cut), Settings::default_for(level, &cut));
+    let settings = if default { fixed.clone() } else { picked.clone() };
+    let mut game = Game::with_settings(level, table.clone(), settings);
     let (mut ticks, mut steps, mut fields) = (Vec::new(), Vec::new(), Vec::new());
     for f in 0..TICKS {
         let start = Instant::now();
@@ -90,10 +110,15 @@ fn measure(level: &Level, table: &MaterialTable, threads: usize) -> GameBenchRow
         ticks.iter().zip(&steps).zip(&fields).map(|((t, s), f)| (t - s - f).max(0.0)).collect();
     let total = ticks.iter().sum::<f64>().max(1e-9);
     let share = |xs: &[f64]| 100.0 * xs.iter().sum::<f64>() / total;
+    let tick_ms_median = quantile(&ticks, 0.5);
     GameBenchRow {
         level: level.file.name.clone(),
         threads,
-        tick_ms_median: quantile(&ticks, 0.5),
+        substeps: picked.substeps,
+        default_substeps: fixed.substeps,
+        default_tick_ms_median: tick_ms_median,
+        saved_percent: 0.0,
+        tick_ms_median,
         tick_ms_p95: quantile(&ticks, 0.95),
         step_ms_median: quantile(&steps, 0.5),
         field_ms_median: quantile(&fields, 0.5),
@@ -163,13 +188,16 @@ fn quantile(xs: &[f64], q: f64) -> f64 {
 
 pub fn markdown(rows: &[GameBenchRow]) -> String {
     let mut s = String::from(
-        "| level | threads | tick ms (median) | tick ms (p95) | particle step ms | field ms (mean) | field % | other systems ms | other systems % | particles | busiest tick (awake) | busiest ms (median) | busiest ms (p95) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| level | threads | substeps (default) | saved vs default % | tick ms (median) | tick ms (p95) | particle step ms | field ms (mean) | field % | other systems ms | other systems % | particles | busiest tick (awake) | busiest ms (median) | busiest ms (p95) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         s += &format!(
-            "| {} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.1} | {:.3} | {:.1} | {} | {} |\n",
+            "| {} | {} | {} ({}) | {:.1} | {:.2} | {:.2} | {:.2} | {:.3} | {:.1} | {:.3} | {:.1} | {} | {} |\n",
             r.level,
             r.threads,
+            r.substeps,
+            r.default_substeps,
+            r.saved_percent,
             r.tick_ms_median,
             r.tick_ms_p95,
             r.step_ms_median,

@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::compare::{ErrorStats, compare};
+use super::compare::{ErrorStats, compare, error_map};
 use super::jfa_gpu::GpuJfa;
 use super::meijster::Meijster;
 use super::signed::{DEFAULT_MAX_DIST, SignedField, UNCLAMPED};
@@ -154,6 +154,14 @@ fn runners(walls: &WallMap) -> Vec<Runner<'_>> {
 /// errors do to the particles (`sim::bench::field_penetration`).
 pub fn fields(walls: &WallMap) -> Vec<(String, SignedField)> {
     runners(walls).into_iter().filter_map(|(name, mut compute)| compute(true).map(|f| (name, f))).collect()
+}
+
+/// Each method's per-pixel error against the exact field on the `size` cave map (NaN in
+/// walls), in table order: the error maps of `bench field --plot`.
+pub fn error_maps(size: u32) -> Vec<(String, Vec<f32>)> {
+    let walls = testmaps::cave(size, size, 1);
+    let exact = SignedField::exact_clamped(&walls, UNCLAMPED);
+    fields(&walls).into_iter().map(|(name, field)| (name, error_map(&field, &exact))).collect()
 }
 
 /// Every method on the cave and synthetic maps at each size and thread count.

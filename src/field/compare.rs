@@ -41,7 +41,7 @@ pub fn compare(approx: &SignedField, exact: &SignedField) -> ErrorStats {
     let (mut wrong, mut sum) = (0usize, 0.0f64);
     for (&a, &e) in approx.dist.iter().zip(&exact.dist) {
         let (ea, ee) = (a.abs() + 0.5, e.abs() + 0.5);
-        let err = (ea - ee).abs() as f64;
+        let err = pixel_error(a, e) as f64;
         wrong += (err > WRONG_EPS_PX as f64) as usize;
         sum += err;
         stats.max_abs_err_px = stats.max_abs_err_px.max(err);
@@ -63,6 +63,18 @@ pub fn compare(approx: &SignedField, exact: &SignedField) -> ErrorStats {
         stats.dir_err_p95_deg = angles[k];
     }
     stats
+}
+
+/// One pixel's distance error (px) against the exact signed distance `e`.
+fn pixel_error(a: f32, e: f32) -> f32 {
+    ((a.abs() + 0.5) - (e.abs() + 0.5)).abs()
+}
+
+/// Each pixel's distance error against the exact field, row-major; NaN inside walls (where
+/// the exact distance is positive): the error map a chart draws.
+pub fn error_map(approx: &SignedField, exact: &SignedField) -> Vec<f32> {
+    let err = |(&a, &e): (&f32, &f32)| if e > 0.0 { f32::NAN } else { pixel_error(a, e) };
+    approx.dist.iter().zip(&exact.dist).map(err).collect()
 }
 
 /// Per free pixel near a wall: the push-out direction error in degrees (see [`ErrorStats`]).

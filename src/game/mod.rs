@@ -21,6 +21,7 @@ mod resources;
 mod rules;
 mod scene;
 mod schedule;
+mod settings;
 mod ship;
 mod shots;
 mod soft_rock;
@@ -53,6 +54,9 @@ pub use resources::{IdAllocator, StableId, TICK_DT, TICK_HZ, TickCount, TickInpu
 pub use rules::ShipHeat;
 pub use scene::Scene;
 pub use schedule::{Tick, TickSet, new_tick_schedule};
+pub use settings::{
+    CLOSEST_PAIR, HOLDS, Pile, Settings, pick as pick_settings, substeps_for_depth, substeps_for_speed,
+};
 pub use ship::{Body, SHIP_RADIUS, Ship, ShipDestroyed, SpawnPoint};
 pub use shots::{SHOT_HEAT, Shot, ShotDeflected, ShotFired, ShotPopped};
 pub use soft_rock::{BREAK_RADIUS, RockBroken};
@@ -65,7 +69,7 @@ pub use view::{GameView, TickReport};
 
 use crate::input::{InputFrame, button};
 use crate::level::Level;
-use crate::sim::{MaterialTable, ParticleWorld, SimConfig};
+use crate::sim::{MaterialTable, ParticleWorld};
 use state::GameState as Snapshot;
 
 /// Particles a level may hold at once: the talk's 32,768 with room for emitters and reactions.
@@ -120,9 +124,21 @@ pub struct ShipView {
 
 impl Game {
     /// A game on `level`, validated against the material table `materials`; it runs with the
-    /// level's own cut of it (`level_materials`). Each feature installs its components,
-    /// messages and systems.
+    /// level's own cut of it (`level_materials`) at the settings picked for it
+    /// (`pick_settings`). Each feature installs its components, messages and systems.
     pub fn new(level: &Level, materials: MaterialTable) -> Game {
+        let table = level_materials(level, &materials);
+        let settings = settings::pick(level, &table);
+        Game::build(level, table, settings)
+    }
+
+    /// A game at `settings` instead of the ones picked for the level (`bench game` times the
+    /// fixed default against the pick).
+    pub fn with_settings(level: &Level, materials: MaterialTable, settings: Settings) -> Game {
+        Game::build(level, level_materials(level, &materials), settings)
+    }
+
+    fn build(level: &Level, table: MaterialTable, settings: Settings) -> Game {
         let mut world = World::new();
         world.insert_resource(TickInput::default());
         world.insert_resource(TickCount::default());
@@ -130,8 +146,8 @@ impl Game {
         let mut registry = StateRegistry::default();
         registry.register::<EntityKind>();
         world.insert_resource(registry);
-        let table = level_materials(level, &materials);
-        let sim = ParticleWorld::new(table, level.walls.clone(), SimConfig::default(), PARTICLE_CAPACITY);
+        let sim = ParticleWorld::new(table, level.walls.clone(), settings.config(), PARTICLE_CAPACITY);
+        world.insert_resource(settings);
         world.insert_resource(Particles(sim));
         let mut schedule = new_tick_schedule();
 
@@ -330,6 +346,7 @@ impl Game {
             wall_pixels: self.walls().wall_count() as u64,
             paused: self.paused,
             result: self.view().result,
+            settings: self.world.resource::<Settings>().clone(),
             entities: self.entities(),
         }
     }

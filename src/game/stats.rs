@@ -24,6 +24,8 @@ pub struct Stats {
     pub paused: bool,
     /// The level's result so far; `None` on a sandbox level (format 1).
     pub result: Option<super::LevelResult>,
+    /// The simulation settings picked for the level (`settings.rs`).
+    pub settings: super::Settings,
     pub entities: Vec<EntityStats>,
 }
 

@@ -10,7 +10,7 @@ use super::format::{MAX_FILE_BYTES, Replay};
 use super::record::{materials_hash, settings_hash};
 use crate::game::TICK_HZ;
 use crate::level::Level;
-use crate::sim::{MaterialTable, SimConfig};
+use crate::sim::MaterialTable;
 
 pub struct Loaded {
     pub replay: Replay,
@@ -79,7 +79,7 @@ pub fn open(
             h.materials_hash
         ));
     }
-    let config = SimConfig::default();
+    let config = crate::game::pick_settings(&level, &materials).config();
     if settings_hash(&config) != h.settings_hash || config.substeps != h.substeps || h.tick_hz != TICK_HZ {
         problems.push(format!(
             "the simulation settings changed since recording ({} substeps at {TICK_HZ} Hz, recorded {} at {} Hz, settings hash {:016x}, recorded {:016x})",

@@ -150,6 +150,10 @@ pub fn run(opts: &BenchOpts) -> Vec<SimBenchRow> {
         let threads = opts.threads.iter().copied().max().unwrap_or(2);
         rows.extend(in_pool(threads, || lake(threads, opts)));
     }
+    // Long (a minute of play per row): only when named.
+    if opts.scenes.iter().any(|s| s == "settling") {
+        rows.extend(in_pool(2, settling));
+    }
     if opts.sweep && opts.wants("tanks") {
         rows.extend(settled(opts));
     }
@@ -205,6 +209,70 @@ fn settled(opts: &BenchOpts) -> Vec<SimBenchRow> {
     let mut awake = scenes::tanks(32_768);
     awake.world.config_mut().sleep_after = 0;
     rows.push(in_pool(2, || measure(awake, 2, &settle, "settled, sleeping off".into())));
+    rows
+}
+
+/// A pile's settling (`settle`): the tick it came to rest, if it did, and its closest pair
+/// over the 300 ticks after (diameters).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settled {
+    pub rested_at: Option<u64>,
+    pub closest: f32,
+}
+
+impl Settled {
+    /// A pile at rest with no pair closer than `closest` diameters holds (the level settings'
+    /// rule, `game::settings`).
+    pub fn holds(&self, closest: f32) -> bool {
+        self.rested_at.is_some() && self.closest >= closest
+    }
+}
+
+/// Ticks a pile has to come to rest in (a minute of play), and the share of it asleep that
+/// counts as at rest.
+pub const REST_WITHIN: u64 = 3_600;
+pub const AT_REST: f64 = 0.99;
+
+/// Runs `s` at `substeps` until 99 % of it sleeps (at most `REST_WITHIN` ticks), then 300
+/// ticks more, its closest pair taken every tenth.
+pub fn settle(s: &mut Scene, substeps: u32) -> Settled {
+    s.world.config_mut().substeps = substeps;
+    let asleep = |s: &Scene| s.world.sleepers() as f64 >= AT_REST * s.world.len() as f64;
+    let mut rested_at = None;
+    while rested_at.is_none() && s.world.tick() < REST_WITHIN {
+        s.step();
+        rested_at = asleep(s).then(|| s.world.tick());
+    }
+    let mut closest = f32::INFINITY;
+    for t in 0..300 {
+        s.step();
+        if t % 10 == 0 {
+            closest = closest.min(s.world.min_pair_distance());
+        }
+    }
+    Settled { rested_at, closest }
+}
+
+/// Piles of water and magma, 40 particles wide, at 1 to 5 substeps: whether each comes to rest
+/// and how close its closest pair is (the table the level settings' depth rule comes from).
+fn settling() -> Vec<SimBenchRow> {
+    let cases = [("water", 6), ("water", 10), ("water", 25), ("water", 30), ("water", 50), ("water", 75)];
+    let more =
+        [("water", 100), ("water", 150), ("water", 200), ("magma", 50), ("magma", 100), ("magma", 150)];
+    let mut rows = Vec::new();
+    for (material, layers) in cases.into_iter().chain(more) {
+        for substeps in 1..=5 {
+            let mut s = scenes::pile(material, layers, 40);
+            let start = Instant::now();
+            let settled = settle(&mut s, substeps);
+            let ms = start.elapsed().as_secs_f64() * 1e3 / s.world.tick().max(1) as f64;
+            let rest =
+                settled.rested_at.map_or("no rest in 60 s".to_string(), |t| format!("at rest by tick {t}"));
+            let mut row = timed(&mut s, 2, 1, format!("{layers} layers of {material}, {rest}"));
+            (row.ms_per_frame, row.min_pair_distance) = (ms, settled.closest);
+            rows.push(row);
+        }
+    }
     rows
 }
 

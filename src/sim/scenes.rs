@@ -206,12 +206,18 @@ pub fn dam_break_mirror(cols: usize, rows: usize) -> Scene {
 /// A resting column `layers` deep and `width` particles wide in a box that fits it exactly
 /// (with room for a few more particles: tests drop some onto it).
 pub fn column(layers: usize, width: usize) -> Scene {
+    Scene { name: "column", ..pile("water", layers, width) }
+}
+
+/// `column` of any shipped material: a hex-packed pile `layers` deep, `width` wide, in a box
+/// that fits it.
+pub fn pile(material: &str, layers: usize, width: usize) -> Scene {
     let inner_w = hex_width(width).ceil() as u32;
     let inner_h = (layers as f32 * ROW * 1.1 + 8.0) as u32;
     let capacity = layers * width + 64;
-    let mut s = empty("column", inner_w + 2 * WALL, inner_h + 2 * WALL, SimConfig::default(), capacity);
+    let mut s = empty("pile", inner_w + 2 * WALL, inner_h + 2 * WALL, SimConfig::default(), capacity);
     let (x0, fy) = (s.interior.x0 as f32 + R, floor_y(s.interior));
-    hex_block(&mut s.world, mat("water"), x0, fy, width, layers, None);
+    hex_block(&mut s.world, mat(material), x0, fy, width, layers, None);
     s.rest_height = Some(rest_height(layers));
     s
 }
