@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 out=docs/bench/charts
 cargo build --release --locked
 rm -rf "$out"
-./target/release/magmaflow bench sim --plot "$out" \
+./target/release/magmaflow bench sim --plot "$out" --particles 8192,32768,131072 \
   --scenes dam_break,column,hydrostatic,torricelli,conduction,ballistic > /dev/null
 ./target/release/magmaflow bench field --plot "$out" > /dev/null
 ls "$out"

@@ -88,7 +88,7 @@ where
         .map_err(text)?
         .label("Pareto front: nothing is both cheaper and more accurate")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], RED.stroke_width(2)));
-    legend(&mut chart)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     let at: Vec<((i32, i32), &str)> = marks.iter().map(|&(p, l)| (chart.backend_coord(&p), l)).collect();
     for (pos, label) in spread_labels(&at) {
         root.draw(&Text::new(label.to_string(), pos, (FONT, LABEL_PX))).map_err(text)?;
@@ -113,7 +113,8 @@ where
             .label(s.name.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2)));
     }
-    legend(&mut chart)?;
+    // Costs grow to the right: the upper left is where no line runs.
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     root.present().map_err(text)
 }
 
@@ -140,6 +141,9 @@ where
     (chart.configure_mesh())
         .x_desc(titles.x)
         .y_desc(titles.y)
+        .x_labels(8)
+        .y_labels(10)
+        .max_light_lines(1)
         .x_label_formatter(&short)
         .y_label_formatter(&short)
         .draw()
@@ -202,10 +206,11 @@ fn colour_bar(area: &Area<'_>, max: f32) -> Result<(), String> {
 
 fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
+    at: SeriesLabelPosition,
 ) -> Result<(), String> {
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(at)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font((FONT, 13))
@@ -261,12 +266,13 @@ fn axis(values: impl Iterator<Item = f64> + Clone) -> Axis {
     Axis::Linear(start..hi + pad)
 }
 
-/// A tick label: up to four significant digits, no trailing zeros, powers of ten beyond.
+/// A tick label: up to four significant digits, no trailing zeros; powers of ten below 0.001
+/// and from ten million.
 fn short(v: &f64) -> String {
     let a = v.abs();
     if a == 0.0 {
         "0".into()
-    } else if !(1e-3..1e5).contains(&a) {
+    } else if !(1e-3..1e7).contains(&a) {
         format!("{v:.0e}")
     } else {
         let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
@@ -286,6 +292,7 @@ mod tests {
     #[test]
     fn tick_labels_are_short() {
         assert_eq!(short(&10000.0), "10000");
+        assert_eq!(short(&131072.0), "131072");
         assert_eq!(short(&0.125), "0.125");
         assert_eq!(short(&0.16754), "0.1675");
         assert_eq!(short(&2.5), "2.5");
