@@ -88,7 +88,7 @@ enum Command {
     },
     /// Run the named benchmark scenes and print speed against error (reported, never asserted).
     Bench(cli::bench::BenchArgs),
-    /// The stage editor: apply editor commands to a level headless and save it.
+    /// The stage editor: a window on LEVEL, or `--apply` editor commands headless and `--save`.
     Edit(cli::edit::EditArgs),
     /// Validate a level file; prints `file:line:col: field.path: reason` and exits 2 when bad.
     CheckLevel { file: PathBuf },

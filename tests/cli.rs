@@ -113,10 +113,10 @@ fn play_without_a_display_says_so_and_suggests_headless() {
 }
 
 #[test]
-fn subcommands_not_built_yet_say_so_and_exit_2() {
+fn edit_without_a_level_names_what_it_needs_and_exits_2() {
     let out = magmaflow(&["edit"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("not implemented yet"));
+    assert!(stderr(&out).contains("name the level file to edit"), "{}", stderr(&out));
 }
 
 /// Whether a pixel has the colour of `material` as the renderer draws it.

@@ -156,6 +156,12 @@ fn edit_apply_save_runs_a_command_list_headless_and_refuses_bad_ones_writing_not
     assert_eq!(code, Some(2));
     assert!(err.contains("entities[0]"), "{err}");
     assert_eq!(std::fs::read_to_string(&out).unwrap(), before);
-    // Without --apply or --save there is nothing it can do yet.
-    assert_eq!(edit(&[level]).0, Some(2));
+    // The window editor refuses a level that does not load before it opens a window.
+    let broken = write(
+        "broken.ron",
+        "(version: 2, name: \"b\", size: (64, 64), walls: [], ship_start: (8, 8), pools: [(material: \"lava\", shape: Rect(min: (1, 1), max: (9, 9)), spacing: 4.0)], entities: [Exit(pos: (50, 50))])",
+    );
+    let (code, err) = edit(&[&broken]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("broken.ron:1:") && err.contains("lava"), "{err}");
 }

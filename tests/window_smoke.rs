@@ -26,6 +26,18 @@ fn under_xvfb(args: &[&str]) -> Command {
     cmd
 }
 
+/// The share of `points` of a screenshot that are egui's dark neutral panel grey.
+fn grey_share(shot: &std::path::Path, points: impl Iterator<Item = (u32, u32)>) -> f32 {
+    let (w, _, rgba) = magmaflow::render::read_png(shot).expect("the screenshot is a PNG");
+    let grey = |&(x, y): &(u32, u32)| {
+        let i = ((y * w + x) * 4) as usize;
+        let (r, g, b) = (rgba[i] as i32, rgba[i + 1] as i32, rgba[i + 2] as i32);
+        (r - g).abs() <= 3 && (g - b).abs() <= 3 && (20..=90).contains(&g)
+    };
+    let points: Vec<(u32, u32)> = points.collect();
+    points.iter().filter(|p| grey(p)).count() as f32 / points.len() as f32
+}
+
 /// A data folder of the test's own, so a run never touches the player's.
 fn data_dir(test: &str) -> std::path::PathBuf {
     std::env::temp_dir().join(format!("magmaflow-window-{test}-{}", std::process::id()))
@@ -51,18 +63,12 @@ fn the_title_screen_opens_the_level_select_from_scripted_input_and_screenshots_i
         .expect("xvfb-run starts");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "play exited with {:?}:\n{err}", out.status);
-    let (w, h, rgba) = magmaflow::render::read_png(&shot).expect("the screenshot is a PNG");
+    let (w, h, _) = magmaflow::render::read_png(&shot).expect("the screenshot is a PNG");
     assert_eq!((w, h), (1280, 720));
     // The menu's panel is egui's dark neutral grey, opaque, over the middle of the picture
     // (the cave behind is blue-black and the rock brown).
-    let grey = |x: u32, y: u32| {
-        let i = ((y * w + x) * 4) as usize;
-        let (r, g, b) = (rgba[i] as i32, rgba[i + 1] as i32, rgba[i + 2] as i32);
-        (r - g).abs() <= 3 && (g - b).abs() <= 3 && (20..=90).contains(&g)
-    };
-    let patch: Vec<(u32, u32)> =
-        (0..40).flat_map(|dy| (0..100).map(move |dx| (w / 2 - 50 + dx, h / 2 - 20 + dy))).collect();
-    let share = patch.iter().filter(|&&(x, y)| grey(x, y)).count() as f32 / patch.len() as f32;
+    let patch = (0..40).flat_map(|dy| (0..100).map(move |dx| (w / 2 - 50 + dx, h / 2 - 20 + dy)));
+    let share = grey_share(&shot, patch);
     assert!(share > 0.6, "no menu panel in the middle: {:.0} % grey", share * 100.0);
 }
 
@@ -101,4 +107,30 @@ fn a_replay_plays_in_a_window_from_the_frame_it_seeks_to() {
         (240..=600).contains(&ticks),
         "the replay should start at tick 240 and play on, ended at {ticks}"
     );
+}
+
+#[test]
+fn the_editor_opens_its_panel_beside_the_level_and_exits_cleanly() {
+    if !xvfb_or_skip() {
+        return;
+    }
+    let dir = data_dir("edit");
+    std::fs::create_dir_all(&dir).unwrap();
+    let shot = dir.join("editor.png");
+    let out = under_xvfb(&["edit", "--frames", "20", "levels/01_water_cave.ron", "--screenshot"])
+        .arg(&shot)
+        .env("MAGMAFLOW_DATA_DIR", &dir)
+        .output()
+        .expect("xvfb-run starts");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "edit exited with {:?}:\n{err}", out.status);
+    let (w, h, _) = magmaflow::render::read_png(&shot).expect("the screenshot is a PNG");
+    let share = |x0: u32, x1: u32| {
+        let columns = (x0..x1).step_by(4);
+        grey_share(&shot, columns.flat_map(|x| (0..h).step_by(4).map(move |y| (x, y))))
+    };
+    let panel = share(w - 280, w);
+    let level = share(0, w - 320);
+    assert!(panel > 0.6, "no tool panel on the right: {:.0} % grey", panel * 100.0);
+    assert!(level < 0.3, "the level is not drawn left of the panel: {:.0} % grey", level * 100.0);
 }

@@ -14,12 +14,15 @@ use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{Fullscreen, Window, WindowId};
 
 mod camera;
+pub mod edit_bench;
+mod editing;
 mod overlay;
 mod playback;
 mod scene;
 mod sound;
 
 pub use camera::follow;
+pub use editing::EditorFrame;
 pub use scene::SceneBuilder;
 pub use sound::tick_sounds;
 
@@ -37,10 +40,11 @@ use overlay::Overlay;
 /// down instead of freezing in a catch-up spiral.
 const MAX_TICKS_PER_FRAME: u32 = 5;
 
-/// What the window runs: the game with its menus, or a recorded replay.
+/// What the window runs: the game with its menus, a recorded replay, or the stage editor.
 enum Mode {
     Play(Box<Shell>),
     Replay(Box<Replaying>),
+    Edit(Box<editing::Editing>),
 }
 
 struct Replaying {
@@ -137,6 +141,12 @@ pub fn replay(
     App::new(Mode::Replay(Box::new(replaying)), opts).run()
 }
 
+/// Opens the stage editor on `session` and runs until the author quits (confirming unsaved
+/// changes) or `max_frames` have been shown.
+pub fn edit(session: crate::editor::Session, opts: WindowOptions) -> Result<(), AppError> {
+    App::new(Mode::Edit(Box::new(editing::Editing::new(session))), opts).run()
+}
+
 impl App {
     fn new(mode: Mode, opts: WindowOptions) -> App {
         let mut audio = Audio::new(AudioMode::Device);
@@ -176,6 +186,7 @@ impl App {
         match &self.mode {
             Mode::Play(_) => "magmaflow".to_string(),
             Mode::Replay(r) => format!("magmaflow - replay of {}", r.level_name),
+            Mode::Edit(e) => format!("magmaflow - editing {}", e.session.path().display()),
         }
     }
 
@@ -207,6 +218,9 @@ impl App {
             .map_err(AppError::Render)?;
         self.scene.walls_dirty();
         self.applied = None;
+        if let Mode::Edit(e) = &mut self.mode {
+            e.window_opened(&self.overlay, &window);
+        }
         Ok(Surface { window, surface, config, renderer })
     }
 
@@ -228,6 +242,10 @@ impl App {
                     self.audio.play(&self.sounds);
                 }
                 return r.player.alpha();
+            }
+            Mode::Edit(e) => {
+                e.advance(elapsed);
+                return 1.0;
             }
             Mode::Play(shell) => shell,
         };
@@ -289,7 +307,15 @@ impl App {
         let view = texture.texture.create_view(&wgpu::TextureViewDescriptor::default());
         let size = [s.config.width, s.config.height];
         let ppp = overlay::pixels_per_point(size[1], s.window.scale_factor() as f32);
+        let editing = matches!(self.mode, Mode::Edit(_));
         let (game, shell_view, status, in_run) = match &mut self.mode {
+            Mode::Edit(e) => {
+                e.draw(&s.window, &mut s.renderer, &mut self.overlay, &mut self.scene, &view, size);
+                if e.wants_exit() {
+                    event_loop.exit();
+                }
+                (None, None, None, false)
+            }
             Mode::Play(shell) => {
                 let view = shell.view();
                 let in_run = view.screen.in_run();
@@ -300,17 +326,23 @@ impl App {
                 (Some(&mut r.game), None, Some(status), true)
             }
         };
-        let Some(game) = game else { return };
-        let tick = game.tick();
-        self.overlay.update(shell_view.as_ref(), status.as_deref(), size, ppp);
-        let focus = game.ship().map_or(glam::Vec2::NAN, |ship| ship.prev_pos.lerp(ship.pos, alpha));
-        let map = [game.walls().width(), game.walls().height()];
-        let mut frame = self.scene.build(game, alpha);
-        frame.camera = camera::follow(map, size, focus);
-        frame.hud.visible = in_run;
-        frame.egui = self.overlay.layer();
-        s.renderer.render(&frame, &view);
-        self.overlay.rendered();
+        let tick = match game {
+            Some(game) => {
+                let tick = game.tick();
+                self.overlay.update(shell_view.as_ref(), status.as_deref(), size, ppp);
+                let focus = game.ship().map_or(glam::Vec2::NAN, |ship| ship.prev_pos.lerp(ship.pos, alpha));
+                let map = [game.walls().width(), game.walls().height()];
+                let mut frame = self.scene.build(game, alpha);
+                frame.camera = camera::follow(map, size, focus);
+                frame.hud.visible = in_run;
+                frame.egui = self.overlay.layer();
+                s.renderer.render(&frame, &view);
+                self.overlay.rendered();
+                tick
+            }
+            None if editing => 0,
+            None => return,
+        };
         self.frames += 1;
         let last = self.opts.max_frames.is_some_and(|n| self.frames >= n);
         if last
@@ -330,6 +362,8 @@ impl App {
     fn key(&mut self, code: KeyCode, state: ElementState, repeat: bool) {
         let pressed = state == ElementState::Pressed && !repeat;
         match &mut self.mode {
+            // The editor's keys reach it through egui.
+            Mode::Edit(_) => {}
             Mode::Replay(r) => {
                 if pressed {
                     playback::key(&mut r.player, &mut r.game, code);
@@ -371,8 +405,21 @@ impl ApplicationHandler for App {
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        if let (Mode::Edit(e), Some(s)) = (&mut self.mode, self.surface.as_ref())
+            && let Some(egui) = e.egui.as_mut()
+        {
+            let _ = egui.on_window_event(&s.window, &event);
+        }
         match event {
-            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::CloseRequested => {
+                let close = match &mut self.mode {
+                    Mode::Edit(e) => e.close_requested(),
+                    _ => true,
+                };
+                if close {
+                    event_loop.exit();
+                }
+            }
             WindowEvent::Resized(size) => {
                 if let Some(s) = self.surface.as_mut() {
                     s.config.width = size.width.max(1);

@@ -50,7 +50,7 @@ impl Overlay {
             ..Default::default()
         };
         input.viewports.entry(egui::ViewportId::ROOT).or_default().native_pixels_per_point = Some(ppp);
-        let mut out = self.ctx.run_ui(input, |ui| {
+        self.run(input, |ui| {
             if let Some(view) = shell.filter(|v| v.screen != Screen::Playing) {
                 screen_window(ui.ctx(), view);
             }
@@ -62,9 +62,20 @@ impl Overlay {
                     .show(ui.ctx(), |ui| ui.label(line));
             }
         });
+    }
+
+    /// Runs `ui` on `input` (the editor's, from the window's events) and tessellates what it
+    /// drew; what egui asks of the platform (cursor, clipboard) is returned.
+    pub fn run(&mut self, input: egui::RawInput, ui: impl FnMut(&mut egui::Ui)) -> egui::PlatformOutput {
+        let mut out = self.ctx.run_ui(input, ui);
         self.textures.append(std::mem::take(&mut out.textures_delta));
         self.pixels_per_point = out.pixels_per_point;
         self.primitives = self.ctx.tessellate(out.shapes, out.pixels_per_point);
+        out.platform_output
+    }
+
+    pub fn context(&self) -> &egui::Context {
+        &self.ctx
     }
 
     /// The layer for the renderer, or `None` when there is nothing to draw or upload.

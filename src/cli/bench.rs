@@ -70,7 +70,10 @@ pub fn run(args: BenchArgs, materials: impl FnOnce() -> Option<MaterialTable>) -
             let Some(table) = materials() else { return ExitCode::from(2) };
             levels(&args, &table, &threads)
         }
-        BenchTarget::Render => render(&args),
+        BenchTarget::Render => {
+            let Some(table) = materials() else { return ExitCode::from(2) };
+            render(&args, &table)
+        }
     };
     match printed {
         Ok(text) => {
@@ -149,14 +152,27 @@ fn levels(args: &BenchArgs, table: &MaterialTable, threads: &[usize]) -> Result<
     }
 }
 
-/// `bench render`: the render graph's passes.
-fn render(args: &BenchArgs) -> Result<String, String> {
+/// `bench render`: the render graph's passes, then the editor's frame with each debug view
+/// on the busiest shipped level.
+fn render(args: &BenchArgs, materials: &MaterialTable) -> Result<String, String> {
+    use magmaflow::app::edit_bench;
     use magmaflow::render::bench;
     let frames = args.frames;
     let rows = bench::run(frames, &bench::SIZES).map_err(|e| e.to_string())?;
+    let level = edit_bench::busiest(&shipped_levels()?, materials)?;
+    let editor = edit_bench::run(&level, materials, frames.max(30))?;
+    let all = [json_rows(&rows), json_rows(&editor)].concat();
     let head =
         rows.first().map(|r| format!("adapter: {}, {frames} timed frames after one warm-up\n\n", r.adapter));
-    report(&rows, args.json, || head.unwrap_or_default() + &bench::markdown(&rows))
+    let editor_head = format!(
+        "\nThe editor at {}x{}, the flow running ({} ticks in), one frame per debug view:\n\n",
+        edit_bench::SIZE[0],
+        edit_bench::SIZE[1],
+        edit_bench::WARM_TICKS
+    );
+    report(&all, args.json, || {
+        head.unwrap_or_default() + &bench::markdown(&rows) + &editor_head + &edit_bench::markdown(&editor)
+    })
 }
 
 /// The 8x8, 16x16 and 64x64 melt windows on 1024² at each thread count.

@@ -1,7 +1,9 @@
-//! `magmaflow edit`: the stage editor's commands headless (`--apply COMMANDS.ron`, `--save
-//! OUT.ron`); the window editor is to come.
+//! `magmaflow edit LEVEL`: the stage editor in a window (a file that does not exist yet starts
+//! a blank level saved there), or its commands run headless (`--apply COMMANDS.ron`, `--save
+//! OUT.ron`).
 
-use magmaflow::editor::{self, Command, Editor};
+use magmaflow::app::WindowOptions;
+use magmaflow::editor::{self, Command, Editor, Session};
 use magmaflow::level::{Level, Problems, locate};
 use magmaflow::sim::MaterialTable;
 use std::path::{Path, PathBuf};
@@ -19,15 +21,26 @@ pub struct EditArgs {
     /// invalid layout is refused and nothing is written.
     #[arg(long, value_name = "FILE", requires = "level")]
     save: Option<PathBuf>,
+    /// Windowed: exit after this many frames (smoke tests).
+    #[arg(long)]
+    frames: Option<u64>,
+    /// Windowed: write the last of `--frames` frames to this PNG.
+    #[arg(long, value_name = "FILE", requires = "frames")]
+    screenshot: Option<PathBuf>,
 }
 
 pub fn run(args: EditArgs, materials: &MaterialTable) -> ExitCode {
-    let Some(path) = args.level.as_deref().filter(|_| args.apply.is_some() || args.save.is_some()) else {
-        eprintln!(
-            "magmaflow edit: the window editor is not implemented yet (`--apply` and `--save` run headless)"
-        );
+    let Some(path) = args.level.as_deref() else {
+        eprintln!("magmaflow edit: name the level file to edit (one that does not exist starts a new level)");
         return ExitCode::from(2);
     };
+    if args.apply.is_none() && args.save.is_none() {
+        return window(
+            path,
+            materials,
+            WindowOptions { max_frames: args.frames, screenshot: args.screenshot, inputs: Vec::new() },
+        );
+    }
     let level = match Level::load(path, materials) {
         Ok(level) => level,
         Err(e) => {
@@ -62,6 +75,30 @@ pub fn run(args: EditArgs, materials: &MaterialTable) -> ExitCode {
         Err(e) => {
             eprint!("{e}");
             ExitCode::from(2)
+        }
+    }
+}
+
+/// The editor window on the level at `path`, or on a blank level to be saved there.
+fn window(path: &Path, materials: &MaterialTable, opts: WindowOptions) -> ExitCode {
+    let session = if path.exists() {
+        Session::open(path, materials.clone())
+    } else {
+        Ok(Session::blank(path, materials.clone()))
+    };
+    let session = match session {
+        Ok(session) => session,
+        Err(e) => {
+            eprint!("{}", e.trim_end());
+            eprintln!();
+            return ExitCode::from(2);
+        }
+    };
+    match magmaflow::app::edit(session, opts) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("magmaflow edit: {e}");
+            ExitCode::from(1)
         }
     }
 }

@@ -45,6 +45,8 @@ pub enum Command {
     Duplicate { target: Target, by: (f32, f32) },
     /// Puts `item` in the target's place (the property panel's edit); of the same kind.
     Replace { target: Target, item: Item },
+    /// Puts `pools` in place of the level's pools (baking the settled flow back in).
+    SetPools(Vec<Pool>),
     /// Takes back the last command that changed the level.
     Undo,
     /// Does again the last command taken back.
@@ -78,12 +80,16 @@ pub fn apply(level: &mut LevelFile, cmd: &Command) -> Result<(), EditError> {
             translate(level, last_like(level, *target), *by)
         }
         Command::Replace { target, item } => replace(level, *target, item.clone()),
+        Command::SetPools(pools) => {
+            level.pools = pools.clone();
+            Ok(())
+        }
         Command::Undo | Command::Redo => Err("undo and redo are the history's".into()),
     }
 }
 
 /// How many entries the target's list has, and its name in messages.
-fn list_len(level: &LevelFile, target: Target) -> (usize, &'static str) {
+pub(crate) fn list_len(level: &LevelFile, target: Target) -> (usize, &'static str) {
     match target {
         Target::ShipStart => (1, "ship start"),
         Target::Wall(_) => (level.walls.len(), "walls"),
@@ -106,7 +112,7 @@ fn check(level: &LevelFile, target: Target) -> Result<(), EditError> {
     Ok(())
 }
 
-fn item_at(level: &LevelFile, target: Target) -> Result<Item, EditError> {
+pub(crate) fn item_at(level: &LevelFile, target: Target) -> Result<Item, EditError> {
     check(level, target)?;
     Ok(match target {
         Target::Wall(i) => Item::Wall(level.walls[i].clone()),

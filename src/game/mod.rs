@@ -246,6 +246,11 @@ impl Game {
         self.world.resource_mut::<Particles>().0.set_validation(on);
     }
 
+    /// Holds the particles still while the rest of the game runs (the editor's Verlet switch).
+    pub fn set_particles_frozen(&mut self, on: bool) {
+        self.world.resource_mut::<particles::Frozen>().0 = on;
+    }
+
     pub fn violation(&self) -> Option<crate::sim::Violation> {
         self.particles().violation().cloned()
     }

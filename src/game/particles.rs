@@ -39,6 +39,7 @@ impl StateComponent for Emitter {
 /// world steps once a tick.
 pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
     world.resource_mut::<StateRegistry>().register::<Emitter>();
+    world.insert_resource(Frozen::default());
     let emitters = {
         let sim = &mut world.resource_mut::<Particles>().0;
         fill_pools(sim, level);
@@ -54,9 +55,16 @@ pub fn install(world: &mut World, schedule: &mut Schedule, level: &Level) {
     ));
 }
 
+/// The editor's "Verlet update" switch: while set, the particle world holds still and the
+/// rest of the game runs. Never set in play, so not game state.
+#[derive(Resource, Default)]
+pub struct Frozen(pub bool);
+
 /// Step set: one 60 Hz tick of the particle world (all its substeps).
-pub fn step_particles(mut particles: ResMut<Particles>) {
-    particles.0.step();
+pub fn step_particles(mut particles: ResMut<Particles>, frozen: Res<Frozen>) {
+    if !frozen.0 {
+        particles.0.step();
+    }
 }
 
 /// Prepare set: each active emitter spawns what it owes this tick, emitters in stable-id order.

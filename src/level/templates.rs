@@ -73,6 +73,11 @@ impl Templates {
         Templates { files }
     }
 
+    /// The templates' names, sorted.
+    pub fn names(&self) -> Vec<String> {
+        self.files.keys().cloned().collect()
+    }
+
     /// `assets/templates/` of the working folder where it is (a designer's edits apply without a
     /// rebuild), else the templates built in.
     pub fn standard() -> Templates {

@@ -71,7 +71,7 @@ pub fn scene(name: &str, size: [u32; 2], n: usize) -> SyntheticScene {
 }
 
 /// Median, minimum and maximum: the median, because a shared machine's outliers are one-sided.
-fn stats(samples: &[f64]) -> (f64, f64, f64) {
+pub fn stats(samples: &[f64]) -> (f64, f64, f64) {
     let mut sorted = samples.to_vec();
     sorted.sort_by(f64::total_cmp);
     let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);

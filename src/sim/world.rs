@@ -433,6 +433,11 @@ impl ParticleWorld {
     }
 
     /// Particles asleep after the last tick (settled, and left out of most of the step).
+    /// The size of the last substep's grid cells, px (the editor's grid view).
+    pub fn grid_cell(&self) -> f32 {
+        self.grid.cell
+    }
+
     pub fn sleepers(&self) -> usize {
         self.state.sleepers
     }

@@ -1,0 +1,349 @@
+//! The flow editor's debug views, drawn over the level as egui shapes from the game's public
+//! read-outs: the grid's cells and how full they are, the distance field and the direction to
+//! the nearest wall, velocities, temperature, radius bias, sleepers, interactor contacts and
+//! each stage's time. Per-particle views are averaged over map cells, so a view costs what the
+//! screen shows, not what the level holds.
+
+use glam::Vec2;
+
+use super::viewport::Viewport;
+use crate::game::Game;
+use crate::sim::{ParticleWorld, Stage};
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DebugView {
+    #[default]
+    Off,
+    Grid,
+    Field,
+    Velocity,
+    Temperature,
+    Bias,
+    Sleepers,
+    Contacts,
+    StageTimes,
+}
+
+impl DebugView {
+    pub const ALL: [DebugView; 9] = [
+        DebugView::Off,
+        DebugView::Grid,
+        DebugView::Field,
+        DebugView::Velocity,
+        DebugView::Temperature,
+        DebugView::Bias,
+        DebugView::Sleepers,
+        DebugView::Contacts,
+        DebugView::StageTimes,
+    ];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            DebugView::Off => "none",
+            DebugView::Grid => "grid cells",
+            DebugView::Field => "distance field",
+            DebugView::Velocity => "velocities",
+            DebugView::Temperature => "temperature",
+            DebugView::Bias => "radius bias",
+            DebugView::Sleepers => "sleepers",
+            DebugView::Contacts => "interactor contacts",
+            DebugView::StageTimes => "stage times",
+        }
+    }
+}
+
+/// Map px per cell of the averaged views.
+const CELL: f32 = 8.0;
+/// Map px between the distance field's samples.
+const FIELD_STEP: f32 = 16.0;
+/// Temperatures, °C, drawn blue to red.
+const COLD: f32 = -20.0;
+const HOT: f32 = 1200.0;
+
+/// The shapes of `view` over `game` in `vp`.
+pub fn shapes(game: &Game, view: DebugView, vp: &Viewport) -> Vec<egui::Shape> {
+    let world = game.particles();
+    match view {
+        DebugView::Off => Vec::new(),
+        DebugView::Grid => grid(world, vp),
+        DebugView::Field => field(world, vp),
+        DebugView::Velocity => velocities(world, vp),
+        DebugView::Temperature => {
+            let t = world.temperatures();
+            averaged(world, vp, |i| t[i], |v| ramp(((v - COLD) / (HOT - COLD)).clamp(0.0, 1.0)))
+        }
+        DebugView::Bias => {
+            let b = world.biases();
+            let max = world.config().bias_max.max(1e-6);
+            averaged(world, vp, |i| b[i], move |v| ramp((v / max).clamp(0.0, 1.0)))
+        }
+        DebugView::Sleepers => {
+            let asleep = world.asleep();
+            averaged(
+                world,
+                vp,
+                |i| if asleep[i] { 1.0 } else { 0.0 },
+                |v| egui::Color32::from_rgba_unmultiplied(80, 140, 255, (v * 200.0) as u8),
+            )
+        }
+        DebugView::Contacts => contacts(world, vp),
+        // Text, drawn by the panel (`stage_lines`).
+        DebugView::StageTimes => Vec::new(),
+    }
+}
+
+/// Blue (0) through green to red (1), translucent.
+fn ramp(t: f32) -> egui::Color32 {
+    let (r, g, b) =
+        if t < 0.5 { (0.0, t * 2.0, 1.0 - t * 2.0) } else { ((t - 0.5) * 2.0, 1.0 - (t - 0.5) * 2.0, 0.0) };
+    egui::Color32::from_rgba_unmultiplied((r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8, 170)
+}
+
+/// Cells of `size` px over the map: per cell the sum of `value` and the count of visible
+/// particles in it (interactors not counted), row by row.
+struct Cells {
+    size: f32,
+    cols: usize,
+    sums: Vec<(f32, u32)>,
+}
+
+impl Cells {
+    fn gather(world: &ParticleWorld, size: f32, value: impl Fn(usize) -> f32) -> Cells {
+        let (w, h) = (world.walls().width() as f32, world.walls().height() as f32);
+        let (cols, rows) = ((w / size).ceil() as usize, (h / size).ceil() as usize);
+        let mut sums = vec![(0.0, 0u32); cols * rows];
+        let interactor = world.table().interactor();
+        for (i, (p, m)) in world.positions().iter().zip(world.material_ids()).enumerate() {
+            if Some(*m) == interactor || !(p.x >= 0.0 && p.y >= 0.0 && p.x < w && p.y < h) {
+                continue;
+            }
+            let k = (p.y / size) as usize * cols + (p.x / size) as usize;
+            sums[k].0 += value(i);
+            sums[k].1 += 1;
+        }
+        Cells { size, cols, sums }
+    }
+
+    /// Each occupied cell: its map rectangle's corner, its mean value and its count.
+    fn occupied(&self) -> impl Iterator<Item = (Vec2, f32, u32)> + '_ {
+        self.sums.iter().enumerate().filter(|(_, s)| s.1 > 0).map(|(k, &(sum, n))| {
+            let corner = Vec2::new((k % self.cols) as f32, (k / self.cols) as f32) * self.size;
+            (corner, sum / n as f32, n)
+        })
+    }
+}
+
+fn cell_rect(vp: &Viewport, corner: Vec2, size: f32) -> egui::Rect {
+    egui::Rect::from_min_max(vp.to_screen(corner), vp.to_screen(corner + Vec2::splat(size)))
+}
+
+/// A square per occupied cell, coloured by the mean of `value`.
+fn averaged(
+    world: &ParticleWorld,
+    vp: &Viewport,
+    value: impl Fn(usize) -> f32,
+    colour: impl Fn(f32) -> egui::Color32,
+) -> Vec<egui::Shape> {
+    let cells = Cells::gather(world, CELL, value);
+    cells
+        .occupied()
+        .map(|(c, v, _)| egui::Shape::rect_filled(cell_rect(vp, c, CELL), 0.0, colour(v)))
+        .collect()
+}
+
+/// The grid's cells (the last substep's size), outlined, shaded by how many particles each
+/// holds.
+fn grid(world: &ParticleWorld, vp: &Viewport) -> Vec<egui::Shape> {
+    let size = world.grid_cell().max(1.0);
+    let cells = Cells::gather(world, size, |_| 0.0);
+    let full = cells.occupied().map(|(_, _, n)| n).max().unwrap_or(1) as f32;
+    let stroke = egui::Stroke::new(1.0, egui::Color32::from_white_alpha(90));
+    let mut out = Vec::new();
+    for (c, _, n) in cells.occupied() {
+        let rect = cell_rect(vp, c, size);
+        let shade =
+            egui::Color32::from_rgba_unmultiplied(255, 220, 60, (40.0 + 160.0 * n as f32 / full) as u8);
+        out.push(egui::Shape::rect_filled(rect, 0.0, shade));
+        out.push(egui::Shape::rect_stroke(rect, 0.0, stroke, egui::StrokeKind::Inside));
+    }
+    out
+}
+
+const INSIDE_WALL: egui::Color32 = egui::Color32::from_rgb(220, 60, 60);
+
+/// Samples of the distance field: a dot shaded by distance (red inside walls, paler blue the
+/// farther from one) and a tick toward the nearest pixel of the other kind.
+fn field(world: &ParticleWorld, vp: &Viewport) -> Vec<egui::Shape> {
+    let field = world.field();
+    let (w, h) = (field.width(), field.height());
+    let step = FIELD_STEP as u32;
+    let mut out = Vec::new();
+    for y in (step / 2..h).step_by(step as usize) {
+        for x in (step / 2..w).step_by(step as usize) {
+            let d = field.distance_at(x, y);
+            let at = Vec2::new(x as f32, y as f32);
+            let colour = if d > 0.0 {
+                INSIDE_WALL
+            } else {
+                let t = (-d / 64.0).min(1.0);
+                egui::Color32::from_rgb((40.0 + 200.0 * t) as u8, (40.0 + 200.0 * t) as u8, 255)
+            };
+            out.push(egui::Shape::circle_filled(vp.to_screen(at), 2.0, colour));
+            if let Some((nx, ny)) = field.nearest_at(x, y) {
+                let to = Vec2::new(nx as f32, ny as f32) - at;
+                let tip = at + to.clamp_length_max(FIELD_STEP * 0.45);
+                let stroke = egui::Stroke::new(1.0, colour);
+                out.push(egui::Shape::line_segment([vp.to_screen(at), vp.to_screen(tip)], stroke));
+            }
+        }
+    }
+    out
+}
+
+/// Each cell's mean velocity as a line from its centre (a 16th of a second of travel).
+fn velocities(world: &ParticleWorld, vp: &Viewport) -> Vec<egui::Shape> {
+    let per_second = world.config().tick_hz * world.config().substeps as f32;
+    let d = world.displacements();
+    let vx = Cells::gather(world, CELL * 2.0, |i| d[i].x * per_second);
+    let vy = Cells::gather(world, CELL * 2.0, |i| d[i].y * per_second);
+    let stroke = egui::Stroke::new(1.5, egui::Color32::from_rgb(120, 255, 160));
+    vx.occupied()
+        .zip(vy.occupied())
+        .filter_map(|((c, x, _), (_, y, _))| {
+            let v = Vec2::new(x, y);
+            let centre = c + Vec2::splat(CELL);
+            (v.length() > 1.0).then(|| {
+                egui::Shape::line_segment([vp.to_screen(centre), vp.to_screen(centre + v / 16.0)], stroke)
+            })
+        })
+        .collect()
+}
+
+/// The interactor particles (ships, missiles, survivors, enemies) as rings, red where a
+/// visible particle lies within their reach.
+fn contacts(world: &ParticleWorld, vp: &Viewport) -> Vec<egui::Shape> {
+    let Some(interactor) = world.table().interactor() else { return Vec::new() };
+    let reach = 2.0 * world.table().get(interactor).radius;
+    let ids = world.material_ids();
+    let others = Cells::gather(world, reach.max(1.0), |_| 0.0);
+    let touching = |p: Vec2| {
+        let c = ((p / others.size).floor()).as_ivec2();
+        (-1..=1).any(|dy| {
+            (-1..=1).any(|dx| {
+                let (x, y) = (c.x + dx, c.y + dy);
+                x >= 0 && y >= 0 && (x as usize) < others.cols && {
+                    let k = y as usize * others.cols + x as usize;
+                    others.sums.get(k).is_some_and(|s| s.1 > 0)
+                }
+            })
+        })
+    };
+    world
+        .positions()
+        .iter()
+        .zip(ids)
+        .filter(|(_, m)| **m == interactor)
+        .map(|(p, _)| {
+            let colour = if touching(*p) { egui::Color32::RED } else { egui::Color32::WHITE };
+            egui::Shape::circle_stroke(
+                vp.to_screen(*p),
+                reach * 0.5 * vp.scale(),
+                egui::Stroke::new(1.5, colour),
+            )
+        })
+        .collect()
+}
+
+/// The last tick's time per stage, a line each (the panel shows them as text).
+pub fn stage_lines(game: &Game) -> Vec<String> {
+    let times = game.particles().stage_times();
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    let mut lines = vec![format!("particle step {:.3} ms", ms(times.total()))];
+    lines.extend(Stage::ALL.iter().map(|s| format!("{} {:.3} ms", s.name(), ms(times.get(*s)))));
+    lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::input::InputFrame;
+    use crate::level::Level;
+    use crate::render::Camera;
+    use crate::sim::MaterialTable;
+
+    /// A box with a pool of hot magma beside a pool of water, stepped a few ticks.
+    fn game() -> Game {
+        let text = "(version: 2, name: \"t\", size: (256, 128), walls: [Carve(points: [(20, 20), (236, 20), (236, 108), (20, 108)])],
+            ship_start: (200, 30), materials: [\"water\", \"magma\"], entities: [Exit(pos: (230, 30))],
+            pools: [(material: \"magma\", shape: Rect(min: (22, 70), max: (60, 106)), spacing: 4.0),
+                    (material: \"water\", shape: Rect(min: (140, 70), max: (190, 106)), spacing: 4.0)])";
+        let level = Level::parse(text, "t.ron", &MaterialTable::shipped().unwrap()).unwrap();
+        let mut game = Game::new(&level, MaterialTable::shipped().unwrap());
+        (0..3).for_each(|_| game.step(InputFrame::default()));
+        game
+    }
+
+    fn vp() -> Viewport {
+        Viewport {
+            camera: Camera::whole_map(256, 128),
+            screen: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(512.0, 256.0)),
+        }
+    }
+
+    /// The fill colour of the filled rectangle covering screen point `p`.
+    fn fill_at(shapes: &[egui::Shape], p: egui::Pos2) -> Option<egui::Color32> {
+        shapes.iter().find_map(|s| match s {
+            egui::Shape::Rect(r) if r.rect.contains(p) => Some(r.fill),
+            _ => None,
+        })
+    }
+
+    #[test]
+    fn temperature_shows_magma_hot_and_water_cold() {
+        let game = game();
+        let shapes = shapes(&game, DebugView::Temperature, &vp());
+        let magma = fill_at(&shapes, vp().to_screen(Vec2::new(34.0, 100.0))).expect("a cell over the magma");
+        let water = fill_at(&shapes, vp().to_screen(Vec2::new(164.0, 100.0))).expect("a cell over the water");
+        assert!(magma.r() > 150 && magma.b() < 50, "magma {magma:?}");
+        assert!(water.b() > 150 && water.r() < 50, "water {water:?}");
+        assert!(
+            fill_at(&shapes, vp().to_screen(Vec2::new(100.0, 40.0))).is_none(),
+            "nothing over empty cave"
+        );
+    }
+
+    #[test]
+    fn the_grid_view_shades_every_occupied_cell_and_the_field_view_samples_the_map() {
+        let game = game();
+        let grid = shapes(&game, DebugView::Grid, &vp());
+        // A fill and an outline per occupied cell.
+        assert!(grid.len() >= 2 * 10 && grid.len().is_multiple_of(2), "{} shapes", grid.len());
+        let field = shapes(&game, DebugView::Field, &vp());
+        let samples = field.iter().filter(|s| matches!(s, egui::Shape::Circle(_))).count();
+        assert_eq!(samples, (256 / 16) * (128 / 16));
+        let fill_at = |p: Vec2| {
+            let at = vp().to_screen(p);
+            field.iter().find_map(|s| match s {
+                egui::Shape::Circle(c) if c.center == at => Some(c.fill),
+                _ => None,
+            })
+        };
+        assert_eq!(fill_at(Vec2::new(8.0, 8.0)), Some(INSIDE_WALL), "in the rock around the cave");
+        assert_eq!(fill_at(Vec2::new(120.0, 8.0)), Some(INSIDE_WALL));
+        let open = fill_at(Vec2::new(120.0, 56.0)).expect("a sample in the cave");
+        assert!(open.b() == 255 && open.r() > 40, "open space is blue, paler away from walls: {open:?}");
+    }
+
+    #[test]
+    fn contacts_ring_every_interactor_and_text_views_draw_no_shapes() {
+        let game = game();
+        let world = game.particles();
+        let interactor = world.table().interactor().unwrap();
+        let rings = world.material_ids().iter().filter(|m| **m == interactor).count();
+        assert!(rings > 0, "the ship has interactors");
+        assert_eq!(shapes(&game, DebugView::Contacts, &vp()).len(), rings);
+        assert!(shapes(&game, DebugView::Off, &vp()).is_empty());
+        assert!(shapes(&game, DebugView::StageTimes, &vp()).is_empty());
+        assert_eq!(stage_lines(&game).len(), 1 + Stage::ALL.len());
+    }
+}

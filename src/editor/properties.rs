@@ -1,0 +1,153 @@
+//! The property panel: the selected item's position and the fields of its kind. A value
+//! dragged is one undo step however long the drag; typed values are a step each.
+
+use super::canvas::describe;
+use super::command::{Command, Item, Target};
+use super::session::{Session, anchor};
+use crate::level::{EntitySpec, SuitKind, WallShape};
+
+const SUITS: [SuitKind; 4] = [SuitKind::Magma, SuitKind::Water, SuitKind::Inverter, SuitKind::Magnetic];
+
+pub fn properties(ui: &mut egui::Ui, session: &mut Session) {
+    let Some(target) = session.selected else {
+        ui.label("Nothing selected: click a marker in the level.");
+        return;
+    };
+    ui.label(egui::RichText::new(describe(session.level(), target)).strong());
+    let mut dragging = false;
+    if let Some((mut x, mut y)) = anchor(session.level(), target) {
+        let (changed, dragged) = pair(ui, "position", &mut x, &mut y, 1.0);
+        dragging |= dragged;
+        if changed {
+            let cmd = Command::Move { target, to: (x, y), snap: None };
+            let _ = if dragged { session.amend(target, &cmd) } else { session.apply(&cmd) };
+        }
+    }
+    if let Some(mut item) = session.selected_item() {
+        let before = item.clone();
+        dragging |= fields(ui, &mut item, &session.materials().names());
+        if item != before {
+            let cmd = Command::Replace { target, item };
+            let _ = if dragging { session.amend(target, &cmd) } else { session.apply(&cmd) };
+        }
+    }
+    if !dragging {
+        session.end_amend();
+    }
+    actions(ui, session, target);
+}
+
+fn actions(ui: &mut egui::Ui, session: &mut Session, target: Target) {
+    ui.horizontal(|ui| {
+        let removable = target != Target::ShipStart;
+        if ui.add_enabled(removable, egui::Button::new("Delete")).clicked() {
+            let _ = session.apply(&Command::Delete(target));
+        }
+        if ui.add_enabled(removable, egui::Button::new("Duplicate")).clicked() {
+            let by = session.snap.max(16.0);
+            let _ = session.apply(&Command::Duplicate { target, by: (by, by) });
+        }
+        if ui.button("Rotate 15°").clicked() {
+            let _ = session.apply(&Command::Rotate { target, degrees: 15.0 });
+        }
+    });
+}
+
+/// Two values side by side: whether either changed, and whether one is being dragged.
+fn pair(ui: &mut egui::Ui, label: &str, a: &mut f32, b: &mut f32, speed: f32) -> (bool, bool) {
+    ui.horizontal(|ui| {
+        ui.label(label);
+        let ra = ui.add(egui::DragValue::new(a).speed(speed));
+        let rb = ui.add(egui::DragValue::new(b).speed(speed));
+        (ra.changed() || rb.changed(), ra.dragged() || rb.dragged())
+    })
+    .inner
+}
+
+fn number(
+    ui: &mut egui::Ui,
+    label: &str,
+    v: &mut f32,
+    range: std::ops::RangeInclusive<f32>,
+    speed: f32,
+) -> bool {
+    ui.horizontal(|ui| {
+        ui.label(label);
+        ui.add(egui::DragValue::new(v).range(range).speed(speed)).dragged()
+    })
+    .inner
+}
+
+fn material(ui: &mut egui::Ui, current: &mut String, names: &[String]) {
+    egui::ComboBox::from_label("material").selected_text(current.as_str()).show_ui(ui, |ui| {
+        for n in names {
+            ui.selectable_value(current, n.clone(), n);
+        }
+    });
+}
+
+/// A wall's points: how many, and a point added past the last or the last taken away (a
+/// template's path keeps two, a polygon three).
+fn points(ui: &mut egui::Ui, w: &mut WallShape) {
+    let fewest = if matches!(w, WallShape::Template { .. }) { 2 } else { 3 };
+    let points = w.points_mut();
+    ui.horizontal(|ui| {
+        ui.label(format!("{} points", points.len()));
+        if ui.button("Add point").clicked()
+            && let Some(&(x, y)) = points.last()
+        {
+            points.push((x + 32.0, y));
+        }
+        if ui.add_enabled(points.len() > fewest, egui::Button::new("Remove point")).clicked() {
+            points.pop();
+        }
+    });
+}
+
+/// The item's own fields; whether one is being dragged.
+fn fields(ui: &mut egui::Ui, item: &mut Item, materials: &[String]) -> bool {
+    match item {
+        Item::Pool(p) => {
+            material(ui, &mut p.material, materials);
+            number(ui, "spacing", &mut p.spacing, 1.0..=64.0, 0.05)
+        }
+        Item::Emitter(e) => {
+            material(ui, &mut e.material, materials);
+            let rate = number(ui, "rate /s", &mut e.rate, 0.0..=2000.0, 0.5);
+            let (_, velocity) = pair(ui, "velocity", &mut e.velocity.0, &mut e.velocity.1, 1.0);
+            rate || velocity
+        }
+        Item::Entity(EntitySpec::Laser { aim, .. }) => pair(ui, "aim", &mut aim.0, &mut aim.1, 0.02).1,
+        Item::Entity(EntitySpec::Magnet { on, .. }) => {
+            ui.checkbox(on, "on at the start");
+            false
+        }
+        Item::Entity(EntitySpec::Suit { suit, .. }) => {
+            egui::ComboBox::from_label("suit").selected_text(format!("{suit:?}")).show_ui(ui, |ui| {
+                for s in SUITS {
+                    ui.selectable_value(suit, s, format!("{s:?}"));
+                }
+            });
+            false
+        }
+        Item::Entity(EntitySpec::Switch { gates, vents, magnets, .. }) => {
+            ui.label(format!("opens gates {gates:?}, turns vents {vents:?} and magnets {magnets:?}"));
+            false
+        }
+        Item::Wall(w) => {
+            let dragged = match w {
+                WallShape::Template { seed, scale, .. } => {
+                    ui.horizontal(|ui| {
+                        ui.label("seed");
+                        ui.add(egui::DragValue::new(seed));
+                    });
+                    number(ui, "scale", scale, 0.1..=8.0, 0.01)
+                }
+                _ => false,
+            };
+            points(ui, w);
+            dragged
+        }
+        Item::Entity(_) => false,
+    }
+}
