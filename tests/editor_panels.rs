@@ -148,6 +148,31 @@ fn add_places_the_chosen_kind_selected_and_its_panel_deletes_it() {
 }
 
 #[test]
+fn a_switch_is_wired_to_a_gate_by_typing_its_name() {
+    let mut h = harness("01_water_cave.ron");
+    let (walls, entities) = (h.state().level().walls.len(), h.state().level().entities.len());
+    for kind in ["gate", "switch"] {
+        click(&mut h, "place");
+        click(&mut h, kind);
+        click(&mut h, "Add");
+    }
+    assert!(matches!(&h.state().level().walls[walls], WallShape::Gate { name, .. } if name == "gate 1"));
+    assert_eq!(h.state().selected, Some(Target::Entity(entities)));
+    let field = h.get_by_role_and_label(egui::accesskit::Role::TextInput, "opens gates");
+    field.focus();
+    field.type_text("gate 1");
+    h.run_steps(2);
+    let gates = |h: &Harness<'_, Session>| match &h.state().level().entities[entities] {
+        EntitySpec::Switch { gates, .. } => gates.clone(),
+        other => panic!("not a switch: {other:?}"),
+    };
+    assert_eq!(gates(&h), vec!["gate 1".to_string()]);
+    // The typing was one edit: one undo takes the name back.
+    h.state_mut().apply(&magmaflow::editor::Command::Undo).unwrap();
+    assert!(gates(&h).is_empty());
+}
+
+#[test]
 fn closing_with_unsaved_work_asks_and_keep_editing_keeps_the_window() {
     let mut h = harness("01_water_cave.ron");
     let to = (210.0, 150.0);

@@ -6,7 +6,7 @@ use super::command::Item;
 use crate::level::{Emitter, EntitySpec, LevelFile, Pool, Shape, SuitKind, WallShape};
 
 /// The kinds, as the panel lists them.
-pub const PLACEABLE: [&str; 14] = [
+pub const PLACEABLE: [&str; 15] = [
     "survivor",
     "exit",
     "gem",
@@ -21,6 +21,7 @@ pub const PLACEABLE: [&str; 14] = [
     "vent",
     "pool",
     "rock",
+    "gate",
 ];
 
 /// Half the side of a new rock, and of a new pool's height, px.
@@ -76,16 +77,26 @@ pub fn new_item(kind: &str, at: (f32, f32), level: &LevelFile) -> Option<Item> {
             seed: 0,
             scale: 1.0,
         })),
-        "rock" => Some(Item::Wall(WallShape::Solid {
-            points: vec![
-                (at.0 - HALF, at.1 - HALF),
-                (at.0 + HALF, at.1 - HALF),
-                (at.0 + HALF, at.1 + HALF),
-                (at.0 - HALF, at.1 + HALF),
-            ],
-        })),
+        "rock" => Some(Item::Wall(WallShape::Solid { points: square(at) })),
+        "gate" => Some(Item::Wall(WallShape::Gate { name: gate_name(level), points: square(at) })),
         _ => None,
     }
+}
+
+fn square(at: (f32, f32)) -> Vec<(f32, f32)> {
+    vec![
+        (at.0 - HALF, at.1 - HALF),
+        (at.0 + HALF, at.1 - HALF),
+        (at.0 + HALF, at.1 + HALF),
+        (at.0 - HALF, at.1 + HALF),
+    ]
+}
+
+/// `gate N`, the first N the level's gates do not use.
+fn gate_name(level: &LevelFile) -> String {
+    let taken =
+        |name: &str| level.walls.iter().any(|w| matches!(w, WallShape::Gate { name: n, .. } if n == name));
+    (1..).map(|n| format!("gate {n}")).find(|n| !taken(n)).expect("some number is free")
 }
 
 #[cfg(test)]
@@ -104,6 +115,13 @@ mod tests {
         let Some(Item::Pool(p)) = new_item("pool", (100.0, 100.0), &level) else { panic!("a pool") };
         assert_eq!(p.material, "magma");
         assert!(new_item("dragon", (0.0, 0.0), &level).is_none());
+        let mut gated = level.clone();
+        let Some(Item::Wall(gate)) = new_item("gate", (30.0, 30.0), &gated) else { panic!("a gate") };
+        gated.walls.push(gate);
+        let Some(Item::Wall(WallShape::Gate { name, .. })) = new_item("gate", (30.0, 30.0), &gated) else {
+            panic!("a gate")
+        };
+        assert_eq!(name, "gate 2", "a name no gate has");
         let kinds = kinds(&["ice".to_string()]);
         assert_eq!(kinds.last().map(String::as_str), Some("template ice"));
         let Some(Item::Wall(WallShape::Template { template, path, .. })) =

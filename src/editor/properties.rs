@@ -86,6 +86,46 @@ fn material(ui: &mut egui::Ui, current: &mut String, names: &[String]) {
     });
 }
 
+/// A line of text kept as typed while it has focus (the level's copy may read differently, as
+/// a name list drops empty names); whether it has focus, so its edits are one undo step.
+fn text(ui: &mut egui::Ui, label: &str, value: &mut String) -> bool {
+    let id = egui::Id::unique(("draft", label));
+    let mut draft = ui.data(|d| d.get_temp::<String>(id)).unwrap_or_else(|| value.clone());
+    let response = ui.horizontal(|ui| {
+        let name = ui.label(label);
+        ui.text_edit_singleline(&mut draft).labelled_by(name.id)
+    });
+    let response = response.inner;
+    if response.changed() {
+        value.clone_from(&draft);
+    }
+    let focused = response.has_focus();
+    ui.data_mut(|d| {
+        if focused {
+            d.insert_temp(id, draft);
+        } else {
+            d.remove::<String>(id);
+        }
+    });
+    focused
+}
+
+/// A name a switch can refer to; empty is none.
+fn optional_name(ui: &mut egui::Ui, label: &str, name: &mut Option<String>) -> bool {
+    let mut value = name.clone().unwrap_or_default();
+    let focused = text(ui, label, &mut value);
+    *name = Some(value.trim().to_string()).filter(|n| !n.is_empty());
+    focused
+}
+
+/// Names separated by commas.
+fn names(ui: &mut egui::Ui, label: &str, list: &mut Vec<String>) -> bool {
+    let mut value = list.join(", ");
+    let focused = text(ui, label, &mut value);
+    *list = value.split(',').map(str::trim).filter(|n| !n.is_empty()).map(String::from).collect();
+    focused
+}
+
 /// A wall's points: how many, and a point added past the last or the last taken away (a
 /// template's path keeps two, a polygon three).
 fn points(ui: &mut egui::Ui, w: &mut WallShape) {
@@ -115,12 +155,12 @@ fn fields(ui: &mut egui::Ui, item: &mut Item, materials: &[String]) -> bool {
             material(ui, &mut e.material, materials);
             let rate = number(ui, "rate /s", &mut e.rate, 0.0..=2000.0, 0.5);
             let (_, velocity) = pair(ui, "velocity", &mut e.velocity.0, &mut e.velocity.1, 1.0);
-            rate || velocity
+            rate || velocity || optional_name(ui, "vent name", &mut e.name)
         }
         Item::Entity(EntitySpec::Laser { aim, .. }) => pair(ui, "aim", &mut aim.0, &mut aim.1, 0.02).1,
-        Item::Entity(EntitySpec::Magnet { on, .. }) => {
+        Item::Entity(EntitySpec::Magnet { on, name, .. }) => {
             ui.checkbox(on, "on at the start");
-            false
+            optional_name(ui, "magnet name", name)
         }
         Item::Entity(EntitySpec::Suit { suit, .. }) => {
             egui::ComboBox::from_label("suit").selected_text(format!("{suit:?}")).show_ui(ui, |ui| {
@@ -131,11 +171,12 @@ fn fields(ui: &mut egui::Ui, item: &mut Item, materials: &[String]) -> bool {
             false
         }
         Item::Entity(EntitySpec::Switch { gates, vents, magnets, .. }) => {
-            ui.label(format!("opens gates {gates:?}, turns vents {vents:?} and magnets {magnets:?}"));
-            false
+            let typing = names(ui, "opens gates", gates);
+            names(ui, "turns vents", vents) || names(ui, "turns magnets", magnets) || typing
         }
         Item::Wall(w) => {
             let dragged = match w {
+                WallShape::Gate { name, .. } => text(ui, "gate name", name),
                 WallShape::Template { seed, scale, .. } => {
                     ui.horizontal(|ui| {
                         ui.label("seed");
