@@ -201,6 +201,14 @@ fn an_invalid_layout_is_not_saved_and_the_flow_says_why() {
     let err = s.save().unwrap_err();
     assert!(err.contains("needs an Exit"), "{err}");
     assert_eq!(std::fs::read(&path).unwrap(), before, "nothing written");
+    // With the survivors hidden the rule is still named at the layout's own index.
+    s.apply(&Command::Undo).unwrap();
+    s.set_layers(Layers { survivors: false, ..Layers::default() });
+    let gem = s.level().entities.iter().position(|e| matches!(e, EntitySpec::Gem { .. })).unwrap();
+    assert!(gem > 0, "survivors come before the gem");
+    s.apply(&Command::Move { target: Target::Entity(gem), to: (2.0, 2.0), snap: None }).unwrap();
+    let problem = s.problem.clone().expect("a gem in the rock");
+    assert!(problem.contains(&format!("entities[{gem}].pos")), "{problem}");
 }
 
 #[test]

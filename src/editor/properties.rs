@@ -56,9 +56,9 @@ fn actions(ui: &mut egui::Ui, session: &mut Session, target: Target) {
 /// Two values side by side: whether either changed, and whether one is being dragged.
 fn pair(ui: &mut egui::Ui, label: &str, a: &mut f32, b: &mut f32, speed: f32) -> (bool, bool) {
     ui.horizontal(|ui| {
-        ui.label(label);
-        let ra = ui.add(egui::DragValue::new(a).speed(speed));
-        let rb = ui.add(egui::DragValue::new(b).speed(speed));
+        let name = ui.label(label);
+        let ra = ui.add(egui::DragValue::new(a).speed(speed)).labelled_by(name.id);
+        let rb = ui.add(egui::DragValue::new(b).speed(speed)).labelled_by(name.id);
         (ra.changed() || rb.changed(), ra.dragged() || rb.dragged())
     })
     .inner
@@ -126,11 +126,21 @@ fn names(ui: &mut egui::Ui, label: &str, list: &mut Vec<String>) -> bool {
     focused
 }
 
-/// A wall's points: how many, and a point added past the last or the last taken away (a
-/// template's path keeps two, a polygon three).
-fn points(ui: &mut egui::Ui, w: &mut WallShape) {
+/// Points listed one a row up to this many (a long polygon is moved whole).
+const LISTED_POINTS: usize = 16;
+
+/// A wall's points: each placed by its coordinates (up to `LISTED_POINTS`), a point added past
+/// the last or the last taken away (a template's path keeps two, a polygon three); whether one
+/// is being dragged.
+fn points(ui: &mut egui::Ui, w: &mut WallShape) -> bool {
     let fewest = if matches!(w, WallShape::Template { .. }) { 2 } else { 3 };
     let points = w.points_mut();
+    let mut dragged = false;
+    if points.len() <= LISTED_POINTS {
+        for (i, p) in points.iter_mut().enumerate() {
+            dragged |= pair(ui, &format!("point {i}"), &mut p.0, &mut p.1, 1.0).1;
+        }
+    }
     ui.horizontal(|ui| {
         ui.label(format!("{} points", points.len()));
         if ui.button("Add point").clicked()
@@ -142,6 +152,7 @@ fn points(ui: &mut egui::Ui, w: &mut WallShape) {
             points.pop();
         }
     });
+    dragged
 }
 
 /// The item's own fields; whether one is being dragged.
@@ -186,8 +197,7 @@ fn fields(ui: &mut egui::Ui, item: &mut Item, materials: &[String]) -> bool {
                 }
                 _ => false,
             };
-            points(ui, w);
-            dragged
+            points(ui, w) || dragged
         }
         Item::Entity(_) => false,
     }

@@ -234,7 +234,11 @@ impl Session {
                 self.generation += 1;
                 self.problem = None;
             }
-            Err(e) => self.problem = Some(e.to_string()),
+            // Named against the layout as it would be saved, whatever the switches hide.
+            Err(e) => {
+                let unfiltered = Level::parse(&to_ron(self.level()), &source, &self.materials);
+                self.problem = Some(unfiltered.err().unwrap_or(e).to_string());
+            }
         }
     }
 
