@@ -234,6 +234,17 @@ fn closing_with_unsaved_changes_asks_first() {
 }
 
 #[test]
+fn a_point_in_rock_moves_to_the_open_space_nearest_it() {
+    let mut s = session("01_water_cave.ron");
+    let open = s.level().ship_start;
+    assert_eq!(s.open_point(open), open, "an open point stays");
+    let (x, y) = s.open_point((640.0, 5.0));
+    let walls = s.game().unwrap().walls();
+    assert!(!walls.is_wall(x as u32, y as u32), "({x}, {y}) is open");
+    assert!(y > 5.0 && y < 200.0, "the cave's ceiling is just below: ({x}, {y})");
+}
+
+#[test]
 fn a_click_picks_the_nearest_thing_within_reach() {
     let s = session("01_water_cave.ron");
     let start = s.level().ship_start;

@@ -129,13 +129,15 @@ fn place(ui: &mut egui::Ui, session: &mut Session, vp: &Viewport) {
                 ui.selectable_value(&mut kind, i, k.as_str());
             }
         });
-        if ui.button("Add").on_hover_text("in the middle of the view").clicked() {
+        if ui.button("Add").on_hover_text("in the middle of the view, or the open space nearest it").clicked()
+        {
             let left = egui::Rect::from_min_max(
                 vp.screen.min,
                 egui::pos2(vp.screen.max.x - PANEL_WIDTH, vp.screen.max.y),
             );
             let at = vp.to_map(left.center());
-            if let Some(item) = new_item(&chosen, (at.x.round(), at.y.round()), session.level()) {
+            let at = session.open_point((at.x.round(), at.y.round()));
+            if let Some(item) = new_item(&chosen, at, session.level()) {
                 let _ = session.add(item);
             }
         }

@@ -26,6 +26,9 @@ pub const SPEEDS: [f32; 6] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0];
 /// slows down instead of catching up.
 const MAX_TICKS_PER_FRAME: f32 = 8.0;
 
+/// How far into the open `open_point` moves a point it takes out of rock, px.
+const CLEARANCE: f32 = 12.0;
+
 const BLANK: &str = "(version: 2, name: \"New level\", size: (1280, 720), base: Solid,
     walls: [Carve(points: [(40, 40), (1240, 40), (1240, 680), (40, 680)])],
     ship_start: (200, 200), entities: [Exit(pos: (1100, 600))])";
@@ -187,6 +190,31 @@ impl Session {
         self.apply(&Command::Add(item))?;
         self.selected = Some(target);
         Ok(())
+    }
+
+    /// `at`, or where it lies in rock the nearest open pixel (by rings around it) moved
+    /// `CLEARANCE` px further into the open: where a new item goes when the middle of the view
+    /// is rock.
+    pub fn open_point(&mut self, at: (f32, f32)) -> (f32, f32) {
+        let Some(game) = self.game() else { return at };
+        let walls = game.walls();
+        let (x, y) = (at.0.round() as i32, at.1.round() as i32);
+        if !walls.is_wall_i(x, y) {
+            return at;
+        }
+        let reach = walls.width().max(walls.height()) as i32;
+        let ring = |r: i32| {
+            (-r..=r).flat_map(move |d| [(x + d, y - r), (x + d, y + r), (x - r, y + d), (x + r, y + d)])
+        };
+        let Some((ox, oy)) = (1..=reach).flat_map(ring).find(|&(px, py)| !walls.is_wall_i(px, py)) else {
+            return at;
+        };
+        let (from, to) = (glam::Vec2::new(at.0, at.1), glam::Vec2::new(ox as f32, oy as f32));
+        let mut open = to + (to - from).normalize_or_zero() * CLEARANCE;
+        if walls.is_wall_i(open.x.round() as i32, open.y.round() as i32) {
+            open = to;
+        }
+        (open.x.round(), open.y.round())
     }
 
     /// The selected item as its list holds it (`None` for the ship's start or no selection).
