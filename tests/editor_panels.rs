@@ -143,17 +143,19 @@ fn add_places_the_chosen_kind_selected_and_its_panel_deletes_it() {
     assert!(h.state().problem.is_none(), "the wall lays: {:?}", h.state().problem);
     click(&mut h, "Add point");
     assert_eq!(path(&h).1, 3);
+    let added = h.state().level().walls[walls].points()[2];
+    let moved = added.0 + 50.0;
     // Each point is placed by its coordinates.
     let x = h
         .get_all_by_role_and_label(egui::accesskit::Role::SpinButton, "point 2")
         .next()
         .expect("point 2's x");
-    x.set_value_accesskit(777.0);
+    x.set_value_accesskit(moved as f64);
     h.run_steps(2);
     let point = |h: &Harness<'_, Session>| h.state().level().walls[walls].points()[2];
-    assert_eq!(point(&h).0, 777.0);
+    assert_eq!(point(&h).0, moved);
     click(&mut h, "Undo");
-    assert_ne!(point(&h).0, 777.0);
+    assert_eq!(point(&h).0, added.0, "back where Add point put it");
     click(&mut h, "Undo");
     assert_eq!(path(&h).1, 2);
 }
