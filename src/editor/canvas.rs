@@ -3,9 +3,9 @@
 
 use glam::Vec2;
 
-use super::command::{Command, Target};
+use super::command::{Command, Target, anchor, corners};
 use super::debug;
-use super::session::{Session, anchor, pool_points};
+use super::session::Session;
 use super::viewport::Viewport;
 use crate::level::{EntitySpec, LevelFile};
 use crate::render::Camera;
@@ -102,7 +102,7 @@ fn markers(painter: &egui::Painter, session: &Session, vp: &Viewport) {
     };
     for (i, p) in level.pools.iter().enumerate() {
         let points: Vec<egui::Pos2> =
-            pool_points(&p.shape).into_iter().map(|q| place(Target::Pool(i), q)).collect();
+            corners(&p.shape).into_iter().map(|q| place(Target::Pool(i), q)).collect();
         let stroke = egui::Stroke::new(1.5, egui::Color32::from_rgb(90, 160, 255));
         painter.add(egui::Shape::closed_line(points, stroke));
     }

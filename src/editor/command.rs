@@ -66,7 +66,7 @@ pub fn apply(level: &mut LevelFile, cmd: &Command) -> Result<(), EditError> {
         Command::Move { target, to, snap } => {
             let to =
                 snap.filter(|s| *s > 0.0).map_or(*to, |s| ((to.0 / s).round() * s, (to.1 / s).round() * s));
-            let from = anchor(level, *target)?;
+            let from = anchor_of(level, *target)?;
             translate(level, *target, (to.0 - from.0, to.1 - from.1))
         }
         Command::Rotate { target, degrees } => rotate(level, *target, degrees.to_radians()),
@@ -99,11 +99,20 @@ pub(crate) fn list_len(level: &LevelFile, target: Target) -> (usize, &'static st
     }
 }
 
+impl Target {
+    /// The index into its list (`None` for the ship's start, which has no list).
+    pub fn index(self) -> Option<usize> {
+        match self {
+            Target::ShipStart => None,
+            Target::Wall(i) | Target::Pool(i) | Target::Emitter(i) | Target::Entity(i) => Some(i),
+        }
+    }
+}
+
 /// An error unless the target exists.
 fn check(level: &LevelFile, target: Target) -> Result<(), EditError> {
-    let i = match target {
-        Target::ShipStart => return Err("the ship's start cannot be removed or copied".into()),
-        Target::Wall(i) | Target::Pool(i) | Target::Emitter(i) | Target::Entity(i) => i,
+    let Some(i) = target.index() else {
+        return Err("the ship's start cannot be removed or copied".into());
     };
     let (n, name) = list_len(level, target);
     if i >= n {
@@ -196,10 +205,32 @@ fn entity_geometry(e: &mut EntitySpec) -> Geometry<'_> {
     }
 }
 
-/// The target's anchor: its first point.
-fn anchor(level: &mut LevelFile, target: Target) -> Result<(f32, f32), EditError> {
-    let (points, _) = geometry(level, target)?;
-    points.first().map(|p| **p).ok_or_else(|| format!("{target:?} has no points"))
+/// Where a target's anchor is (what `Move` places and `Rotate` turns about): its position, a
+/// rectangle's first corner, a shape's first point; `None` when it is not there.
+pub fn anchor(level: &LevelFile, target: Target) -> Option<(f32, f32)> {
+    match target {
+        Target::ShipStart => Some(level.ship_start),
+        Target::Entity(i) => level.entities.get(i).map(|e| e.pos()),
+        Target::Emitter(i) => level.emitters.get(i).map(|e| e.pos),
+        Target::Pool(i) => level.pools.get(i).and_then(|p| corners(&p.shape).first().copied()),
+        Target::Wall(i) => level.walls.get(i).and_then(|w| w.points().first().copied()),
+    }
+}
+
+/// A pool's corners: a rectangle's four from `min` round, or the polygon's points.
+pub fn corners(shape: &Shape) -> Vec<(f32, f32)> {
+    match shape {
+        Shape::Rect { min, max } => vec![*min, (max.0, min.1), *max, (min.0, max.1)],
+        Shape::Polygon { points } => points.clone(),
+    }
+}
+
+/// The anchor of a target that must be there.
+fn anchor_of(level: &LevelFile, target: Target) -> Result<(f32, f32), EditError> {
+    if target != Target::ShipStart {
+        check(level, target)?;
+    }
+    anchor(level, target).ok_or_else(|| format!("{target:?} has no points"))
 }
 
 fn translate(level: &mut LevelFile, target: Target, by: (f32, f32)) -> Result<(), EditError> {
@@ -212,12 +243,12 @@ fn translate(level: &mut LevelFile, target: Target, by: (f32, f32)) -> Result<()
 fn rotate(level: &mut LevelFile, target: Target, angle: f32) -> Result<(), EditError> {
     let (sin, cos) = angle.sin_cos();
     let turn = |(x, y): (f32, f32)| (x * cos - y * sin, x * sin + y * cos);
-    let pivot = anchor(level, target)?;
+    let pivot = anchor_of(level, target)?;
     // A rectangle turns into the polygon of its corners.
     if let Target::Pool(i) = target
-        && let Shape::Rect { min, max } = level.pools[i].shape
+        && let Shape::Rect { .. } = level.pools[i].shape
     {
-        level.pools[i].shape = Shape::Polygon { points: vec![min, (max.0, min.1), max, (min.0, max.1)] };
+        level.pools[i].shape = Shape::Polygon { points: corners(&level.pools[i].shape) };
     }
     let (points, directions) = geometry(level, target)?;
     for p in points {

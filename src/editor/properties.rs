@@ -2,8 +2,8 @@
 //! dragged is one undo step however long the drag; typed values are a step each.
 
 use super::canvas::describe;
-use super::command::{Command, Item, Target};
-use super::session::{Session, anchor};
+use super::command::{Command, Item, Target, anchor};
+use super::session::Session;
 use crate::level::{EntitySpec, SuitKind, WallShape};
 
 const SUITS: [SuitKind; 4] = [SuitKind::Magma, SuitKind::Water, SuitKind::Inverter, SuitKind::Magnetic];

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use super::bake::baked_pools;
-use super::command::{Command, EditError, Item, Target, item_at, list_len};
+use super::command::{Command, EditError, Item, Target, corners, item_at, list_len};
 use super::debug::DebugView;
 use super::history::Editor;
 use super::layers::Layers;
@@ -224,8 +224,7 @@ impl Session {
 
     fn keep_selection(&mut self) {
         if let Some(t) = self.selected
-            && !matches!(t, Target::ShipStart)
-            && index(t) >= list_len(self.level(), t).0
+            && t.index().is_some_and(|i| i >= list_len(self.level(), t).0)
         {
             self.selected = None;
         }
@@ -389,38 +388,11 @@ impl Session {
         level.entities.iter().enumerate().for_each(|(i, e)| consider(Target::Entity(i), e.pos()));
         level.emitters.iter().enumerate().for_each(|(i, e)| consider(Target::Emitter(i), e.pos));
         for (i, p) in level.pools.iter().enumerate() {
-            pool_points(&p.shape).into_iter().for_each(|q| consider(Target::Pool(i), q));
+            corners(&p.shape).into_iter().for_each(|q| consider(Target::Pool(i), q));
         }
         for (i, w) in level.walls.iter().enumerate() {
             w.points().iter().for_each(|q| consider(Target::Wall(i), *q));
         }
         best.map(|(_, t)| t)
-    }
-}
-
-/// Where a target's anchor is (what `Command::Move` places): its position, a rectangle's
-/// corner, a shape's first point.
-pub fn anchor(level: &LevelFile, target: Target) -> Option<(f32, f32)> {
-    match target {
-        Target::ShipStart => Some(level.ship_start),
-        Target::Entity(i) => level.entities.get(i).map(|e| e.pos()),
-        Target::Emitter(i) => level.emitters.get(i).map(|e| e.pos),
-        Target::Pool(i) => level.pools.get(i).and_then(|p| pool_points(&p.shape).first().copied()),
-        Target::Wall(i) => level.walls.get(i).and_then(|w| w.points().first().copied()),
-    }
-}
-
-/// A pool's corners.
-pub fn pool_points(shape: &crate::level::Shape) -> Vec<(f32, f32)> {
-    match shape {
-        crate::level::Shape::Rect { min, max } => vec![*min, (max.0, min.1), *max, (min.0, max.1)],
-        crate::level::Shape::Polygon { points } => points.clone(),
-    }
-}
-
-fn index(t: Target) -> usize {
-    match t {
-        Target::ShipStart => 0,
-        Target::Wall(i) | Target::Pool(i) | Target::Emitter(i) | Target::Entity(i) => i,
     }
 }
