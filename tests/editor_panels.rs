@@ -70,6 +70,16 @@ fn run_step_and_cancel_bring_the_level_and_the_state_hash_back_to_the_layout() {
 }
 
 #[test]
+fn the_fluid_look_box_switches_the_level_between_the_draft_and_the_game_look() {
+    let mut h = harness("01_water_cave.ron");
+    assert!(!h.state().full_render, "the editor starts in the draft look");
+    click(&mut h, "fluid look");
+    assert!(h.state().full_render);
+    click(&mut h, "fluid look");
+    assert!(!h.state().full_render);
+}
+
+#[test]
 fn the_fluid_switch_hides_the_fluid_and_shows_it_again() {
     let mut h = harness("01_water_cave.ron");
     let water = |h: &mut Harness<'_, Session>| h.state_mut().game().unwrap().particles().len();

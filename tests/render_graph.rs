@@ -48,7 +48,43 @@ fn only_the_passes_the_materials_need_run() {
     // The same water with a non-refracting palette entry drops refraction.
     s.palette[usize::from(WATER)].refraction = 0.0;
     assert!(!r.active_passes(&s.frame()).contains(&"refraction"));
-    assert_eq!(r.pass_names().len(), 14);
+    assert_eq!(r.pass_names().len(), 15);
+}
+
+#[test]
+fn the_draft_look_draws_the_walls_flat_and_each_particle_as_a_square_of_its_colour() {
+    let (w, h) = (128usize, 96usize);
+    let Some(mut r) = renderer([w as u32, h as u32]) else { return };
+    let mut s = SyntheticScene::new(w as u32, h as u32, 4, 1);
+    s.push([64.0, 48.0], [0.0, 0.0], Phase::Liquid, WATER, 0.0);
+    s.add_blob(Blob::still([30.0, 48.0], [8.0, 8.0], Phase::Solid, ROCK));
+    let mut frame = s.frame();
+    frame.draft = true;
+    // Neither the fluid passes nor present: the draft draws straight into the output.
+    assert_eq!(r.active_passes(&frame), ["draft"]);
+    let rgba = r.render_to_rgba(&frame).expect("draft render");
+    let px = |x: usize, y: usize| -> [u8; 4] { rgba[(y * w + x) * 4..][..4].try_into().unwrap() };
+    let water = s.palette[usize::from(WATER)].rgba.map(|c| (c * 255.0).round() as u8);
+    // The water particle is a square as wide as the particle spacing (half the splat radius each
+    // side), in the palette's colour; the open cave around it is the background.
+    for (x, y) in [(63, 47), (65, 49), (62, 46)] {
+        assert_eq!(px(x, y)[..3], water[..3], "water at ({x}, {y})");
+    }
+    let background = px(70, 48);
+    assert_ne!(background[..3], water[..3]);
+    assert_eq!(px(70, 20), background, "the open cave is one flat colour");
+    // The border is wall, flat and unlike the background; the rock blob is drawn in its colour.
+    let wall = px(1, 1);
+    assert_ne!(wall, background);
+    assert_eq!(px(w - 2, h - 2), wall, "walls are one flat colour");
+    let rock = s.palette[usize::from(ROCK)].rgba.map(|c| (c * 255.0).round() as u8);
+    assert_eq!(px(30, 48)[..3], rock[..3]);
+    // The same frame in the fluid look runs the fluid passes and looks different.
+    frame.draft = false;
+    assert!(!r.active_passes(&frame).contains(&"draft"));
+    let full = r.render_to_rgba(&frame).expect("full render");
+    assert_ne!(full, rgba);
+    assert!(r.stats().wall_uploads >= 2, "each look keeps its own wall texture");
 }
 
 #[test]

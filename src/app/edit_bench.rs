@@ -1,7 +1,7 @@
 //! `bench render`'s editor rows: the editor's frame on the busiest shipped level with the flow
 //! simulation running, drawn as the window draws it (one flow tick, the panels, tessellation,
-//! the render graph on the headless adapter), once per debug view; and each view's own cost
-//! (its shapes and their tessellation) apart.
+//! the render graph on the headless adapter), once per debug view in the draft look and once in
+//! the fluid look; and each view's own cost (its shapes and their tessellation) apart.
 
 use std::path::Path;
 use std::time::Instant;
@@ -29,6 +29,8 @@ pub struct EditorBenchRow {
     pub level: String,
     pub particles: usize,
     pub view: &'static str,
+    /// "draft" or "fluid" ([`Session::full_render`]).
+    pub look: &'static str,
     pub frames: u32,
     /// The whole frame: a flow tick, the panels, tessellation and the render graph.
     pub frame_ms_median: f64,
@@ -59,7 +61,12 @@ pub fn busiest(
     best.map(|(_, p)| p).ok_or_else(|| "no levels to time".to_string())
 }
 
-/// `frames` timed frames of the editor on `level` for every debug view.
+/// The looks and views timed: every debug view over the draft, and the fluid look alone.
+fn cases() -> impl Iterator<Item = (DebugView, bool)> {
+    DebugView::ALL.into_iter().map(|v| (v, false)).chain([(DebugView::Off, true)])
+}
+
+/// `frames` timed frames of the editor on `level` for every case of [`cases`].
 pub fn run(level: &Path, materials: &MaterialTable, frames: u32) -> Result<Vec<EditorBenchRow>, String> {
     let mut renderer = Renderer::new_headless(SIZE).map_err(|e| e.to_string())?;
     let target = renderer.headless_view().map_err(|e| e.to_string())?;
@@ -70,8 +77,9 @@ pub fn run(level: &Path, materials: &MaterialTable, frames: u32) -> Result<Vec<E
     let frame = EditorFrame { size: SIZE, ppp: 1.0 };
     let (mut overlay, mut scene, mut drawn) = (Overlay::default(), SceneBuilder::default(), u64::MAX);
     let mut rows = Vec::new();
-    for view in DebugView::ALL {
+    for (view, full) in cases() {
         session.view = view;
+        session.full_render = full;
         let (mut frame_ms, mut cpu_ms, mut view_ms) = (Vec::new(), Vec::new(), Vec::new());
         for k in 0..=frames {
             let input = raw_input(&frame);
@@ -95,6 +103,7 @@ pub fn run(level: &Path, materials: &MaterialTable, frames: u32) -> Result<Vec<E
             level: session.level().name.clone(),
             particles,
             view: view.label(),
+            look: if full { "fluid" } else { "draft" },
             frames,
             frame_ms_median: stats(&frame_ms).0,
             frame_ms_max: stats(&frame_ms).2,
@@ -137,13 +146,14 @@ fn view_alone(session: &mut Session, frame: &EditorFrame, overlay: &Overlay) -> 
 /// The rows as a markdown table.
 pub fn markdown(rows: &[EditorBenchRow]) -> String {
     let mut out = String::from(
-        "| level | particles | debug view | frames | frame ms (median) | frame ms (max) | before rendering ms (median) | view ms (median) |\n|---|---|---|---|---|---|---|---|\n",
+        "| level | particles | look | debug view | frames | frame ms (median) | frame ms (max) | before rendering ms (median) | view ms (median) |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.3} |\n",
+            "| {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.3} |\n",
             r.level,
             r.particles,
+            r.look,
             r.view,
             r.frames,
             r.frame_ms_median,

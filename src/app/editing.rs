@@ -102,6 +102,7 @@ impl EditorFrame {
             let mut frame = scene.build(game, 1.0);
             frame.camera = vp.camera;
             frame.hud.visible = false;
+            frame.draft = !session.full_render;
             if !particles {
                 frame.particles = ParticleSlices::default();
             }
@@ -110,5 +111,32 @@ impl EditorFrame {
             overlay.rendered();
         }
         output
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::MaterialTable;
+
+    /// Whether the frame the editor hands the renderer asks for the draft look.
+    fn drafted(session: &mut Session) -> bool {
+        let frame = EditorFrame { size: [640, 360], ppp: 1.0 };
+        let (mut overlay, mut scene, mut drawn) = (Overlay::default(), SceneBuilder::default(), u64::MAX);
+        let mut draft = None;
+        frame.draw(session, egui::RawInput::default(), &mut overlay, &mut scene, &mut drawn, |f| {
+            draft = Some(f.draft)
+        });
+        draft.expect("the level is drawn")
+    }
+
+    #[test]
+    fn the_level_is_drawn_as_a_draft_until_the_fluid_look_is_asked_for() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/01_water_cave.ron");
+        let materials = MaterialTable::shipped().expect("the shipped materials load");
+        let mut session = Session::open(&path, materials).expect("level 1 opens");
+        assert!(drafted(&mut session));
+        session.full_render = true;
+        assert!(!drafted(&mut session));
     }
 }

@@ -103,6 +103,8 @@ fn flow(ui: &mut egui::Ui, session: &mut Session) {
 }
 
 fn debug_view(ui: &mut egui::Ui, session: &mut Session) {
+    ui.checkbox(&mut session.full_render, "fluid look")
+        .on_hover_text("draw the level as the game does (off: the draft, flat and quick)");
     egui::ComboBox::from_label("debug view").selected_text(session.view.label()).show_ui(ui, |ui| {
         for v in DebugView::ALL {
             ui.selectable_value(&mut session.view, v, v.label());

@@ -60,6 +60,9 @@ pub struct Session {
     last_autosave: Option<Instant>,
     pub selected: Option<Target>,
     pub view: DebugView,
+    /// The level drawn with the game's fluid look rather than the draft (flat walls, a square
+    /// per particle), which costs a software adapter ten times as much.
+    pub full_render: bool,
     /// Grid a moved item snaps to, px (0: none).
     pub snap: f32,
     /// Index into `SPEEDS`.
@@ -107,6 +110,7 @@ impl Session {
             last_autosave: None,
             selected: None,
             view: DebugView::Off,
+            full_render: false,
             snap: 8.0,
             speed: 2,
             problem: None,

@@ -207,6 +207,9 @@ pub struct FrameScene<'a> {
     /// deterministically (never the wall clock, so goldens are reproducible).
     pub time: f32,
     pub egui: Option<EguiLayer<'a>>,
+    /// The draft look: flat walls and one square of its material's colour per particle, drawn
+    /// straight into the target with none of the fluid passes (the editor's quick view).
+    pub draft: bool,
 }
 
 impl<'a> FrameScene<'a> {
@@ -224,6 +227,7 @@ impl<'a> FrameScene<'a> {
             alpha: 1.0,
             time: 0.0,
             egui: None,
+            draft: false,
         }
     }
 }

@@ -26,6 +26,13 @@ pub struct SplatInstance {
     pub extra: [u8; 4],
 }
 
+impl SplatInstance {
+    /// The vertex layout of its fields, in order (locations 0 to 3).
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_array![
+        0 => Float32x2, 1 => Float32x2, 2 => Unorm8x4, 3 => Unorm8x4
+    ];
+}
+
 /// A contiguous run of instances of one phase.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Sector {

@@ -74,6 +74,8 @@ pub struct Needs {
     pub sprites: bool,
     pub hud: bool,
     pub egui: bool,
+    /// The scene asks for the draft look ([`FrameScene::draft`]): the fluid passes stand aside.
+    pub draft: bool,
 }
 
 impl Needs {
@@ -90,10 +92,11 @@ impl Needs {
                 refracts = scene.palette.get(usize::from(p.material[i])).is_some_and(|m| m.refraction > 0.0);
             }
         }
-        let liquid = phases[Phase::Liquid.index()];
+        let draft = scene.draft;
+        let liquid = phases[Phase::Liquid.index()] && !draft;
         Needs {
             phases,
-            refraction: refracts && settings.refraction,
+            refraction: refracts && settings.refraction && !draft,
             foam: liquid && settings.foam,
             foam_events: !scene.foam.is_empty(),
             flow: liquid && settings.flow_pattern,
@@ -101,6 +104,7 @@ impl Needs {
             sprites: !scene.sprites.is_empty(),
             hud: scene.hud.visible,
             egui: scene.egui.is_some_and(|e| !e.primitives.is_empty() || !e.textures_delta.is_empty()),
+            draft,
         }
     }
 

@@ -99,7 +99,7 @@ impl Pass for Blur {
     }
 
     fn active(&self, needs: &Needs) -> bool {
-        needs.phase(self.phase)
+        !needs.draft && needs.phase(self.phase)
     }
 
     fn encode(&mut self, ctx: &mut PassContext<'_, '_>) {

@@ -55,7 +55,7 @@ impl Pass for Composite {
     }
 
     fn active(&self, needs: &Needs) -> bool {
-        needs.phases.iter().any(|&p| p)
+        !needs.draft && needs.phases.iter().any(|&p| p)
     }
 
     fn encode(&mut self, ctx: &mut PassContext<'_, '_>) {

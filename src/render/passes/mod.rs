@@ -1,13 +1,15 @@
 //! The render graph's passes, in order, and the names of the textures they exchange.
 //!
 //! Source: GDC 2010 PixelJunk Shooter talk, Episode 2 (walls, particle splat per phase, blur,
-//! image lag, flow pattern, foam, refraction, composite), plus present, sprites, HUD and egui.
+//! image lag, flow pattern, foam, refraction, composite), plus present, the editor's draft look
+//! in their place, sprites, HUD and egui.
 //! Adding or removing a pass is one line in [`standard_passes`]; each pass declares what it
 //! reads and writes and [`validate`] checks every read has a writer before it (or is an input
 //! from the app / last frame).
 
 pub mod blur;
 pub mod composite;
+pub mod draft;
 pub mod egui_layer;
 pub mod flow;
 pub mod foam;
@@ -75,6 +77,7 @@ pub fn standard_passes(device: &wgpu::Device, shared: &Shared) -> Vec<Box<dyn Pa
         Box::new(refraction::Refraction::new(device, shared)),
         Box::new(composite::Composite::new(device, shared)),
         Box::new(present::Present::new(device, shared)),
+        Box::new(draft::Draft::new(device, shared)),
         Box::new(sprites::Sprites::new(device, shared)),
         Box::new(hud::HudPass::new(device, shared)),
         Box::new(egui_layer::EguiPass::new(device, shared)),

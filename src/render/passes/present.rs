@@ -47,8 +47,8 @@ impl Pass for Present {
         &[names::OUTPUT]
     }
 
-    fn active(&self, _needs: &Needs) -> bool {
-        true
+    fn active(&self, needs: &Needs) -> bool {
+        !needs.draft
     }
 
     fn encode(&mut self, ctx: &mut PassContext<'_, '_>) {

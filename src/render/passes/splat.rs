@@ -32,10 +32,6 @@ const ADD: wgpu::BlendState = wgpu::BlendState {
     },
 };
 
-const ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_array![
-    0 => Float32x2, 1 => Float32x2, 2 => Unorm8x4, 3 => Unorm8x4
-];
-
 pub struct Splat {
     liquid: InstancedPipeline,
     solid: InstancedPipeline,
@@ -53,7 +49,14 @@ impl Splat {
             InstancedPipeline::new(
                 device,
                 shared,
-                &InstancedDesc { label, wgsl: WGSL, entries, stride, attributes: &ATTRIBUTES, targets },
+                &InstancedDesc {
+                    label,
+                    wgsl: WGSL,
+                    entries,
+                    stride,
+                    attributes: &SplatInstance::ATTRIBUTES,
+                    targets,
+                },
             )
         };
         Splat {
@@ -80,7 +83,7 @@ impl Pass for Splat {
     }
 
     fn active(&self, needs: &Needs) -> bool {
-        needs.phases.iter().any(|&p| p)
+        !needs.draft && needs.phases.iter().any(|&p| p)
     }
 
     fn encode(&mut self, ctx: &mut PassContext<'_, '_>) {

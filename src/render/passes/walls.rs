@@ -18,6 +18,13 @@ const WGSL: &str = include_str!("../shaders/walls.wgsl");
 pub struct Walls {
     pipeline: FullscreenPipeline,
     params: wgpu::Buffer,
+    mask: WallMask,
+}
+
+/// The level's wall bitmap on the GPU (`Rg8Unorm`: red wall, green its kind), re-sent only when
+/// it changed; the walls pass and the editor's draft pass each keep one.
+#[derive(Default)]
+pub struct WallMask {
     mask: Option<(wgpu::Texture, wgpu::TextureView)>,
 }
 
@@ -34,7 +41,21 @@ impl Walls {
                 &[target(COLOR_FORMAT, None)],
             ),
             params: params_buffer(device, "walls params", &[0; 16]),
-            mask: None,
+            mask: WallMask::default(),
+        }
+    }
+}
+
+impl WallMask {
+    /// The uploaded mask, once there is one.
+    pub fn view(&self) -> Option<wgpu::TextureView> {
+        self.mask.as_ref().map(|(_, view)| view.clone())
+    }
+
+    /// Uploads the scene's walls if they changed, counting the upload in the graph's stats.
+    pub fn refresh(&mut self, ctx: &mut PassContext<'_, '_>) {
+        if self.upload(&ctx.gpu.device, &ctx.gpu.queue, &ctx.scene.walls) {
+            ctx.stats.wall_uploads += 1;
         }
     }
 
@@ -102,18 +123,15 @@ impl Pass for Walls {
         &[names::COLOR]
     }
 
-    fn active(&self, _needs: &Needs) -> bool {
-        true
+    fn active(&self, needs: &Needs) -> bool {
+        !needs.draft
     }
 
     fn encode(&mut self, ctx: &mut PassContext<'_, '_>) {
-        if self.upload(&ctx.gpu.device, &ctx.gpu.queue, &ctx.scene.walls) {
-            ctx.stats.wall_uploads += 1;
-        }
-        let Some((_, mask)) = &self.mask else {
+        self.mask.refresh(ctx);
+        let Some(mask) = self.mask.view() else {
             return;
         };
-        let mask = mask.clone();
         let out = ctx.res.flip(names::COLOR);
         self.pipeline.draw(ctx, &self.params, &[&mask], &[&out], Load::Clear);
     }
