@@ -413,7 +413,11 @@ fn cave_overview_runs_every_fluid_pass() {
     let active = r.active_passes(&s.frame());
     let all = r.pass_names();
     let skipped: Vec<_> = all.iter().filter(|p| !active.contains(p)).collect();
-    assert_eq!(skipped, [&"draft", &"hud", &"egui"], "everything but the draft look, HUD and egui runs");
+    assert_eq!(
+        skipped,
+        [&"draft", &"hud", &"overlay", &"egui"],
+        "everything but the editor's, HUD and egui runs"
+    );
     let mut img = Vec::new();
     for _ in 0..3 {
         img = render(&mut r, &s);

@@ -5,7 +5,7 @@
 
 use magmaflow::render::passes;
 use magmaflow::render::synthetic::{self, Blob, ROCK, SyntheticScene, WATER};
-use magmaflow::render::{EguiLayer, Phase, RenderError, Renderer};
+use magmaflow::render::{EguiLayer, OverlayVertex, Phase, RenderError, Renderer};
 
 fn renderer(size: [u32; 2]) -> Option<Renderer> {
     match Renderer::new_headless(size) {
@@ -48,7 +48,7 @@ fn only_the_passes_the_materials_need_run() {
     // The same water with a non-refracting palette entry drops refraction.
     s.palette[usize::from(WATER)].refraction = 0.0;
     assert!(!r.active_passes(&s.frame()).contains(&"refraction"));
-    assert_eq!(r.pass_names().len(), 15);
+    assert_eq!(r.pass_names().len(), 16);
 }
 
 #[test]
@@ -129,6 +129,7 @@ fn egui_layer_draws_over_the_scene() {
         primitives: &primitives,
         textures_delta: &deltas,
         pixels_per_point: out.pixels_per_point,
+        retained: None,
     });
     assert!(r.active_passes(&frame).contains(&"egui"));
     let ui = r.render_to_rgba(&frame).expect("render with egui");
@@ -138,6 +139,117 @@ fn egui_layer_draws_over_the_scene() {
     assert_eq!(plain[..4 * 10], ui[..4 * 10]);
     // egui 0.37 insists the app marks the deltas handled once the renderer applied them.
     deltas.clear();
+}
+
+/// A right-hand side panel of `width` points holding `text`, tessellated for a `size` window:
+/// (primitives, texture deltas).
+fn panel(size: [f32; 2], width: f32, text: &str) -> (Vec<egui::ClippedPrimitive>, egui::TexturesDelta) {
+    let ctx = egui::Context::default();
+    let input = egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(size[0], size[1]))),
+        ..Default::default()
+    };
+    let ui = |ui: &mut egui::Ui| {
+        egui::Panel::right("panel").exact_size(width).resizable(false).show(ui, |ui| {
+            ui.label(text);
+            let _ = ui.button("a button");
+        });
+    };
+    let first = ctx.run_ui(input.clone(), ui);
+    let mut out = ctx.run_ui(input, ui);
+    let mut deltas = first.textures_delta;
+    deltas.append(std::mem::take(&mut out.textures_delta));
+    (ctx.tessellate(out.shapes, out.pixels_per_point), deltas)
+}
+
+#[test]
+fn a_retained_panel_is_drawn_once_and_copied_the_same_while_it_stays_the_same() {
+    let (w, h) = (240u32, 120u32);
+    let Some(mut r) = renderer([w, h]) else { return };
+    let mut s = SyntheticScene::new(w, h, 4, 5);
+    s.add_blob(Blob::still([60.0, 60.0], [20.0, 14.0], Phase::Liquid, WATER));
+    let region = egui::Rect::from_min_max(egui::pos2(160.0, 0.0), egui::pos2(240.0, 120.0));
+    let (primitives, mut deltas) = panel([w as f32, h as f32], 80.0, "tick 1");
+    let draw = |r: &mut Renderer, retained: Option<egui::Rect>, deltas: &egui::TexturesDelta| {
+        let mut frame = s.frame();
+        frame.draft = true;
+        frame.egui = Some(EguiLayer {
+            primitives: &primitives,
+            textures_delta: deltas,
+            pixels_per_point: 1.0,
+            retained,
+        });
+        r.render_to_rgba(&frame).expect("render")
+    };
+    let live = draw(&mut r, None, &deltas);
+    let drawn = r.stats().retained_draws;
+    let retained = draw(&mut r, Some(region), &deltas);
+    assert_eq!(r.stats().retained_draws, drawn + 1, "the region is drawn the first time");
+    assert_eq!(retained, live, "the copied panel is the panel");
+    deltas.clear();
+    let again = draw(&mut r, Some(region), &deltas);
+    assert_eq!(r.stats().retained_draws, drawn + 1, "the same panel is copied, not drawn");
+    assert_eq!(again, live);
+    // A changed panel is drawn again.
+    let (changed, mut changed_deltas) = panel([w as f32, h as f32], 80.0, "tick 2");
+    let mut frame = s.frame();
+    frame.draft = true;
+    frame.egui = Some(EguiLayer {
+        primitives: &changed,
+        textures_delta: &changed_deltas,
+        pixels_per_point: 1.0,
+        retained: Some(region),
+    });
+    let other = r.render_to_rgba(&frame).expect("render");
+    assert_eq!(r.stats().retained_draws, drawn + 2);
+    assert_ne!(other, live);
+    changed_deltas.clear();
+}
+
+#[test]
+fn the_draft_draws_its_walls_again_only_when_they_or_the_camera_change() {
+    let Some(mut r) = renderer([96, 64]) else { return };
+    let mut s = SyntheticScene::new(96, 64, 4, 6);
+    let draws = |r: &mut Renderer, s: &SyntheticScene| {
+        let mut frame = s.frame();
+        frame.draft = true;
+        let image = r.render_to_rgba(&frame).expect("render");
+        (r.stats().draft_wall_draws, image)
+    };
+    let (first, image) = draws(&mut r, &s);
+    s.walls_changed = false;
+    let (second, same) = draws(&mut r, &s);
+    assert_eq!((first, second), (1, 1), "the second frame copies the walls");
+    assert_eq!(same, image);
+    s.camera.min[0] += 8.0;
+    s.camera.max[0] += 8.0;
+    let (third, panned) = draws(&mut r, &s);
+    assert_eq!(third, 2, "a new camera draws them again");
+    assert_ne!(panned, image);
+    s.fill_walls(40, 20, 50, 30);
+    s.walls_changed = true;
+    let (fourth, _) = draws(&mut r, &s);
+    assert_eq!(fourth, 3, "new walls draw them again");
+}
+
+#[test]
+fn overlay_triangles_are_drawn_over_the_level_in_their_colour() {
+    let (w, h) = (64usize, 48usize);
+    let Some(mut r) = renderer([w as u32, h as u32]) else { return };
+    let s = SyntheticScene::new(w as u32, h as u32, 4, 7);
+    let red = [255, 0, 0, 255];
+    let v = |x: f32, y: f32| OverlayVertex { pos: [x, y], color: red };
+    let quad = [v(10.0, 10.0), v(30.0, 10.0), v(30.0, 20.0), v(10.0, 10.0), v(30.0, 20.0), v(10.0, 20.0)];
+    let mut frame = s.frame();
+    frame.overlay = &quad;
+    assert!(r.active_passes(&frame).contains(&"overlay"));
+    let rgba = r.render_to_rgba(&frame).expect("render");
+    let px = |x: usize, y: usize| rgba[(y * w + x) * 4..][..4].to_vec();
+    assert_eq!(px(20, 15), red);
+    assert_eq!(px(11, 19), red);
+    assert_ne!(px(35, 15), red, "nothing outside the quad");
+    frame.overlay = &[];
+    assert!(!r.active_passes(&frame).contains(&"overlay"));
 }
 
 #[test]

@@ -38,8 +38,12 @@ pub struct EditorBenchRow {
     /// The frame before the render graph: the flow tick, the panels and their tessellation,
     /// the scene handed to the renderer.
     pub cpu_ms_median: f64,
-    /// The view's shapes and their tessellation alone.
+    /// The view's overlay, shapes and their tessellation alone.
     pub view_ms_median: f64,
+    /// The adapter's time for the overlay pass (the view's cells, dots and lines) and for egui
+    /// (the panel, copied while it stays the same, the markers and the view's rings).
+    pub overlay_pass_ms_median: f64,
+    pub egui_pass_ms_median: f64,
     pub adapter: String,
 }
 
@@ -81,21 +85,25 @@ pub fn run(level: &Path, materials: &MaterialTable, frames: u32) -> Result<Vec<E
         session.view = view;
         session.full_render = full;
         let (mut frame_ms, mut cpu_ms, mut view_ms) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut overlay_ms, mut egui_ms) = (Vec::new(), Vec::new());
         for k in 0..=frames {
             let input = raw_input(&frame);
             let start = Instant::now();
-            let mut cpu = 0.0;
+            let (mut cpu, mut passes) = (0.0, Vec::new());
             session.advance(TICK_DT);
             frame.draw(&mut session, input, &mut overlay, &mut scene, &mut drawn, |f| {
                 cpu = start.elapsed().as_secs_f64() * 1e3;
                 // Timed: waits for the adapter, so the frame's time includes the drawing.
-                let _ = renderer.render_timed(f, &target);
+                passes = renderer.render_timed(f, &target).map_or(Vec::new(), |t| t.passes);
             });
             // The first frame of each view lays egui out and uploads its fonts: not timed.
             if k > 0 {
                 frame_ms.push(start.elapsed().as_secs_f64() * 1e3);
                 cpu_ms.push(cpu);
                 view_ms.push(view_alone(&mut session, &frame, &overlay));
+                let pass = |name| passes.iter().find(|(n, _)| *n == name).map_or(0.0, |(_, ms)| *ms);
+                overlay_ms.push(pass("overlay"));
+                egui_ms.push(pass("egui"));
             }
         }
         let particles = session.game().map_or(0, |g| g.particles().len());
@@ -109,6 +117,8 @@ pub fn run(level: &Path, materials: &MaterialTable, frames: u32) -> Result<Vec<E
             frame_ms_max: stats(&frame_ms).2,
             cpu_ms_median: stats(&cpu_ms).0,
             view_ms_median: stats(&view_ms).0,
+            overlay_pass_ms_median: stats(&overlay_ms).0,
+            egui_pass_ms_median: stats(&egui_ms).0,
             adapter: adapter.clone(),
         });
     }
@@ -125,12 +135,14 @@ fn raw_input(frame: &EditorFrame) -> egui::RawInput {
     input
 }
 
-/// Milliseconds the session's debug view takes to make its shapes and tessellate them.
+/// Milliseconds the session's debug view takes to make its overlay and its shapes and to
+/// tessellate them.
 fn view_alone(session: &mut Session, frame: &EditorFrame, overlay: &Overlay) -> f64 {
     let vp = frame.viewport(session);
     let view = session.view;
     let Some(game) = session.game() else { return 0.0 };
     let start = Instant::now();
+    let quads = debug::overlay(game, view, &vp, frame.ppp);
     let shapes: Vec<egui::epaint::ClippedShape> = debug::shapes(game, view, &vp)
         .into_iter()
         .map(|shape| egui::epaint::ClippedShape {
@@ -140,17 +152,18 @@ fn view_alone(session: &mut Session, frame: &EditorFrame, overlay: &Overlay) -> 
         })
         .collect();
     let _ = overlay.context().tessellate(shapes, frame.ppp);
+    std::hint::black_box(quads);
     start.elapsed().as_secs_f64() * 1e3
 }
 
 /// The rows as a markdown table.
 pub fn markdown(rows: &[EditorBenchRow]) -> String {
     let mut out = String::from(
-        "| level | particles | look | debug view | frames | frame ms (median) | frame ms (max) | before rendering ms (median) | view ms (median) |\n|---|---|---|---|---|---|---|---|---|\n",
+        "| level | particles | look | debug view | frames | frame ms (median) | frame ms (max) | before rendering ms (median) | view ms (median) | overlay pass ms | egui pass ms |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.3} |\n",
+            "| {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.2} |\n",
             r.level,
             r.particles,
             r.look,
@@ -159,7 +172,9 @@ pub fn markdown(rows: &[EditorBenchRow]) -> String {
             r.frame_ms_median,
             r.frame_ms_max,
             r.cpu_ms_median,
-            r.view_ms_median
+            r.view_ms_median,
+            r.overlay_pass_ms_median,
+            r.egui_pass_ms_median
         ));
     }
     out

@@ -7,8 +7,8 @@ use winit::window::Window;
 
 use super::overlay::Overlay;
 use super::scene::SceneBuilder;
-use crate::editor::{Quit, Session, Viewport, canvas, editor_ui};
-use crate::render::{FrameScene, ParticleSlices, Renderer};
+use crate::editor::{Quit, Session, Viewport, canvas, debug, editor_ui};
+use crate::render::{EguiLayer, FrameScene, ParticleSlices, Renderer};
 
 pub struct Editing {
     pub session: Session,
@@ -97,16 +97,19 @@ impl EditorFrame {
             *drawn = session.generation();
             scene.walls_dirty();
         }
-        let particles = session.layers().particles;
+        let (particles, view, draft) = (session.layers().particles, session.view, !session.full_render);
         if let Some(game) = session.game() {
+            let quads = debug::overlay(game, view, &vp, self.ppp);
             let mut frame = scene.build(game, 1.0);
             frame.camera = vp.camera;
             frame.hud.visible = false;
-            frame.draft = !session.full_render;
+            frame.draft = draft;
+            frame.overlay = &quads;
             if !particles {
                 frame.particles = ParticleSlices::default();
             }
-            frame.egui = overlay.layer();
+            let panel = canvas::panel_rect(vp.screen);
+            frame.egui = overlay.layer().map(|layer| EguiLayer { retained: Some(panel), ..layer });
             render(&frame);
             overlay.rendered();
         }

@@ -213,6 +213,11 @@ impl App {
         if self.opts.screenshot.is_some() {
             config.usage |= wgpu::TextureUsages::COPY_SRC;
         }
+        // Retained pictures (the editor's panel, the draft's walls) are copied into the surface
+        // where it allows that, instead of drawn again.
+        if surface.get_capabilities(&adapter).usages.contains(wgpu::TextureUsages::COPY_DST) {
+            config.usage |= wgpu::TextureUsages::COPY_DST;
+        }
         surface.configure(&gpu.device, &config);
         let renderer = Renderer::new_for_surface(gpu, config.format, [config.width, config.height])
             .map_err(AppError::Render)?;

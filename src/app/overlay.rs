@@ -86,6 +86,7 @@ impl Overlay {
             primitives: &self.primitives,
             textures_delta: &self.textures,
             pixels_per_point: self.pixels_per_point,
+            retained: None,
         })
     }
 

@@ -12,6 +12,11 @@ use crate::render::Camera;
 
 /// The tool panel's width, points; the level fills the rest of the window.
 pub const PANEL_WIDTH: f32 = 300.0;
+/// The tool panel's place in a window whose whole is `screen`.
+pub fn panel_rect(screen: egui::Rect) -> egui::Rect {
+    egui::Rect::from_min_max(egui::pos2(screen.max.x - PANEL_WIDTH, screen.min.y), screen.max)
+}
+
 /// How near (screen points) a click must be to a marker to pick it.
 const PICK_POINTS: f32 = 12.0;
 const MARKER: f32 = 6.0;

@@ -2,12 +2,15 @@
 //! read-outs: the grid's cells and how full they are, the distance field and the direction to
 //! the nearest wall, velocities, temperature, radius bias, sleepers, interactor contacts and
 //! each stage's time. Per-particle views are averaged over map cells, so a view costs what the
-//! screen shows, not what the level holds.
+//! screen shows, not what the level holds. Cells, dots and ticks are flat quads the renderer
+//! draws as its overlay ([`overlay`]), which a software adapter draws several times faster
+//! than egui's shapes; the contacts' rings are egui shapes ([`shapes`]).
 
 use glam::Vec2;
 
 use super::viewport::Viewport;
 use crate::game::Game;
+use crate::render::OverlayVertex;
 use crate::sim::{ParticleWorld, Stage};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -54,49 +57,55 @@ impl DebugView {
 
 /// Map px per cell of the averaged views.
 const CELL: f32 = 8.0;
+/// Points between neighbouring cells' squares.
+const CELL_GAP: f32 = 1.5;
 /// Map px between the distance field's samples.
 const FIELD_STEP: f32 = 16.0;
 /// Temperatures, °C, drawn blue to red.
 const COLD: f32 = -20.0;
 const HOT: f32 = 1200.0;
 
-/// The shapes of `view` over `game` in `vp`.
+/// The egui shapes of `view` over `game` in `vp` (the contacts' rings).
 pub fn shapes(game: &Game, view: DebugView, vp: &Viewport) -> Vec<egui::Shape> {
-    let world = game.particles();
     match view {
-        DebugView::Off => Vec::new(),
-        DebugView::Grid => grid(world, vp),
-        DebugView::Field => field(world, vp),
-        DebugView::Velocity => velocities(world, vp),
+        DebugView::Contacts => contacts(game.particles(), vp),
+        _ => Vec::new(),
+    }
+}
+
+/// The overlay triangles of `view` over `game` in `vp`, in pixels at `ppp` pixels per point.
+pub fn overlay(game: &Game, view: DebugView, vp: &Viewport, ppp: f32) -> Vec<OverlayVertex> {
+    let world = game.particles();
+    let mut quads = Quads { ppp, out: Vec::new() };
+    match view {
+        DebugView::Off | DebugView::Contacts | DebugView::StageTimes => {}
+        DebugView::Grid => grid(world, vp, &mut quads),
+        DebugView::Field => field(world, vp, &mut quads),
+        DebugView::Velocity => velocities(world, vp, &mut quads),
         DebugView::Temperature => {
             let t = world.temperatures();
-            averaged(world, vp, |i| t[i], |v| ramp(((v - COLD) / (HOT - COLD)).clamp(0.0, 1.0)))
+            let colour = |v: f32| ramp(((v - COLD) / (HOT - COLD)).clamp(0.0, 1.0));
+            averaged(world, vp, |i| t[i], colour, &mut quads)
         }
         DebugView::Bias => {
             let b = world.biases();
             let max = world.config().bias_max.max(1e-6);
-            averaged(world, vp, |i| b[i], move |v| ramp((v / max).clamp(0.0, 1.0)))
+            averaged(world, vp, |i| b[i], move |v| ramp((v / max).clamp(0.0, 1.0)), &mut quads)
         }
         DebugView::Sleepers => {
             let asleep = world.asleep();
-            averaged(
-                world,
-                vp,
-                |i| if asleep[i] { 1.0 } else { 0.0 },
-                |v| egui::Color32::from_rgba_unmultiplied(80, 140, 255, (v * 200.0) as u8),
-            )
+            let colour = |v: f32| [80, 140, 255, (v * 200.0) as u8];
+            averaged(world, vp, |i| if asleep[i] { 1.0 } else { 0.0 }, colour, &mut quads)
         }
-        DebugView::Contacts => contacts(world, vp),
-        // Text, drawn by the panel (`stage_lines`).
-        DebugView::StageTimes => Vec::new(),
     }
+    quads.out
 }
 
 /// Blue (0) through green to red (1), translucent.
-fn ramp(t: f32) -> egui::Color32 {
+fn ramp(t: f32) -> [u8; 4] {
     let (r, g, b) =
         if t < 0.5 { (0.0, t * 2.0, 1.0 - t * 2.0) } else { ((t - 0.5) * 2.0, 1.0 - (t - 0.5) * 2.0, 0.0) };
-    egui::Color32::from_rgba_unmultiplied((r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8, 170)
+    [(r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8, 170]
 }
 
 /// Cells of `size` px over the map: per cell the sum of `value` and the count of visible
@@ -133,8 +142,38 @@ impl Cells {
     }
 }
 
+/// A cell's square on screen, a point short of the next cell on each axis so the cells read as
+/// a mosaic (and a software adapter shades a third fewer pixels).
 fn cell_rect(vp: &Viewport, corner: Vec2, size: f32) -> egui::Rect {
-    egui::Rect::from_min_max(vp.to_screen(corner), vp.to_screen(corner + Vec2::splat(size)))
+    let max = vp.to_screen(corner + Vec2::splat(size)) - egui::vec2(CELL_GAP, CELL_GAP);
+    egui::Rect::from_min_max(vp.to_screen(corner), max)
+}
+
+/// Overlay quads (two triangles each), placed in points and stored in pixels.
+struct Quads {
+    ppp: f32,
+    out: Vec<OverlayVertex>,
+}
+
+impl Quads {
+    /// The quad with corners `a`, `b`, `c`, `d` in turn, in `colour` (sRGB, straight alpha).
+    fn quad(&mut self, [a, b, c, d]: [egui::Pos2; 4], colour: [u8; 4]) {
+        let v = |p: egui::Pos2| OverlayVertex { pos: [p.x * self.ppp, p.y * self.ppp], color: colour };
+        self.out.extend([v(a), v(b), v(c), v(a), v(c), v(d)]);
+    }
+
+    fn rect(&mut self, r: egui::Rect, colour: [u8; 4]) {
+        self.quad([r.left_top(), r.right_top(), r.right_bottom(), r.left_bottom()], colour);
+    }
+
+    /// A segment `width` points wide from `a` to `b`.
+    fn line(&mut self, a: egui::Pos2, b: egui::Pos2, width: f32, colour: [u8; 4]) {
+        let along = b - a;
+        let side = egui::vec2(-along.y, along.x).normalized() * (width * 0.5);
+        if side.x.is_finite() && side.y.is_finite() {
+            self.quad([a - side, a + side, b + side, b - side], colour);
+        }
+    }
 }
 
 /// A square per occupied cell, coloured by the mean of `value`.
@@ -142,42 +181,35 @@ fn averaged(
     world: &ParticleWorld,
     vp: &Viewport,
     value: impl Fn(usize) -> f32,
-    colour: impl Fn(f32) -> egui::Color32,
-) -> Vec<egui::Shape> {
+    colour: impl Fn(f32) -> [u8; 4],
+    quads: &mut Quads,
+) {
     let cells = Cells::gather(world, CELL, value);
-    cells
-        .occupied()
-        .map(|(c, v, _)| egui::Shape::rect_filled(cell_rect(vp, c, CELL), 0.0, colour(v)))
-        .collect()
+    for (c, v, _) in cells.occupied() {
+        quads.rect(cell_rect(vp, c, CELL), colour(v));
+    }
 }
 
-/// The grid's cells (the last substep's size), outlined, shaded by how many particles each
-/// holds.
-fn grid(world: &ParticleWorld, vp: &Viewport) -> Vec<egui::Shape> {
+/// The grid's cells (the last substep's size), shaded by how many particles each holds, apart
+/// so the grid shows between them.
+fn grid(world: &ParticleWorld, vp: &Viewport, quads: &mut Quads) {
     let size = world.grid_cell().max(1.0);
     let cells = Cells::gather(world, size, |_| 0.0);
     let full = cells.occupied().map(|(_, _, n)| n).max().unwrap_or(1) as f32;
-    let stroke = egui::Stroke::new(1.0, egui::Color32::from_white_alpha(90));
-    let mut out = Vec::new();
     for (c, _, n) in cells.occupied() {
-        let rect = cell_rect(vp, c, size);
-        let shade =
-            egui::Color32::from_rgba_unmultiplied(255, 220, 60, (40.0 + 160.0 * n as f32 / full) as u8);
-        out.push(egui::Shape::rect_filled(rect, 0.0, shade));
-        out.push(egui::Shape::rect_stroke(rect, 0.0, stroke, egui::StrokeKind::Inside));
+        let shade = [255, 220, 60, (40.0 + 160.0 * n as f32 / full) as u8];
+        quads.rect(cell_rect(vp, c, size), shade);
     }
-    out
 }
 
-const INSIDE_WALL: egui::Color32 = egui::Color32::from_rgb(220, 60, 60);
+const INSIDE_WALL: [u8; 4] = [220, 60, 60, 255];
 
 /// Samples of the distance field: a dot shaded by distance (red inside walls, paler blue the
 /// farther from one) and a tick toward the nearest pixel of the other kind.
-fn field(world: &ParticleWorld, vp: &Viewport) -> Vec<egui::Shape> {
+fn field(world: &ParticleWorld, vp: &Viewport, quads: &mut Quads) {
     let field = world.field();
     let (w, h) = (field.width(), field.height());
     let step = FIELD_STEP as u32;
-    let mut out = Vec::new();
     for y in (step / 2..h).step_by(step as usize) {
         for x in (step / 2..w).step_by(step as usize) {
             let d = field.distance_at(x, y);
@@ -186,37 +218,32 @@ fn field(world: &ParticleWorld, vp: &Viewport) -> Vec<egui::Shape> {
                 INSIDE_WALL
             } else {
                 let t = (-d / 64.0).min(1.0);
-                egui::Color32::from_rgb((40.0 + 200.0 * t) as u8, (40.0 + 200.0 * t) as u8, 255)
+                [(40.0 + 200.0 * t) as u8, (40.0 + 200.0 * t) as u8, 255, 255]
             };
-            out.push(egui::Shape::circle_filled(vp.to_screen(at), 2.0, colour));
+            quads.rect(egui::Rect::from_center_size(vp.to_screen(at), egui::vec2(4.0, 4.0)), colour);
             if let Some((nx, ny)) = field.nearest_at(x, y) {
                 let to = Vec2::new(nx as f32, ny as f32) - at;
                 let tip = at + to.clamp_length_max(FIELD_STEP * 0.45);
-                let stroke = egui::Stroke::new(1.0, colour);
-                out.push(egui::Shape::line_segment([vp.to_screen(at), vp.to_screen(tip)], stroke));
+                quads.line(vp.to_screen(at), vp.to_screen(tip), 1.0, colour);
             }
         }
     }
-    out
 }
 
 /// Each cell's mean velocity as a line from its centre (a 16th of a second of travel).
-fn velocities(world: &ParticleWorld, vp: &Viewport) -> Vec<egui::Shape> {
+fn velocities(world: &ParticleWorld, vp: &Viewport, quads: &mut Quads) {
     let per_second = world.config().tick_hz * world.config().substeps as f32;
     let d = world.displacements();
     let vx = Cells::gather(world, CELL * 2.0, |i| d[i].x * per_second);
     let vy = Cells::gather(world, CELL * 2.0, |i| d[i].y * per_second);
-    let stroke = egui::Stroke::new(1.5, egui::Color32::from_rgb(120, 255, 160));
-    vx.occupied()
-        .zip(vy.occupied())
-        .filter_map(|((c, x, _), (_, y, _))| {
-            let v = Vec2::new(x, y);
-            let centre = c + Vec2::splat(CELL);
-            (v.length() > 1.0).then(|| {
-                egui::Shape::line_segment([vp.to_screen(centre), vp.to_screen(centre + v / 16.0)], stroke)
-            })
-        })
-        .collect()
+    let colour = [120, 255, 160, 255];
+    for ((c, x, _), (_, y, _)) in vx.occupied().zip(vy.occupied()) {
+        let v = Vec2::new(x, y);
+        let centre = c + Vec2::splat(CELL);
+        if v.length() > 1.0 {
+            quads.line(vp.to_screen(centre), vp.to_screen(centre + v / 16.0), 1.5, colour);
+        }
+    }
 }
 
 /// The interactor particles (ships, missiles, survivors, enemies) as rings, red where a
@@ -290,48 +317,56 @@ mod tests {
         }
     }
 
-    /// The fill colour of the filled rectangle covering screen point `p`.
-    fn fill_at(shapes: &[egui::Shape], p: egui::Pos2) -> Option<egui::Color32> {
-        shapes.iter().find_map(|s| match s {
-            egui::Shape::Rect(r) if r.rect.contains(p) => Some(r.fill),
-            _ => None,
-        })
+    /// The overlay of `view` at one pixel per point, as quads: each one's bounding rectangle
+    /// and colour.
+    fn quads(game: &Game, view: DebugView) -> Vec<(egui::Rect, [u8; 4])> {
+        let vertices = overlay(game, view, &vp(), 1.0);
+        assert_eq!(vertices.len() % 6, 0, "two triangles per quad");
+        let corners =
+            |q: &[OverlayVertex]| q.iter().map(|v| egui::pos2(v.pos[0], v.pos[1])).collect::<Vec<_>>();
+        vertices.chunks_exact(6).map(|q| (egui::Rect::from_points(&corners(q)), q[0].color)).collect()
+    }
+
+    /// The colour of the quad covering screen point `p`.
+    fn fill_at(quads: &[(egui::Rect, [u8; 4])], p: egui::Pos2) -> Option<[u8; 4]> {
+        quads.iter().find(|(r, _)| r.contains(p)).map(|(_, c)| *c)
     }
 
     #[test]
     fn temperature_shows_magma_hot_and_water_cold() {
         let game = game();
-        let shapes = shapes(&game, DebugView::Temperature, &vp());
-        let magma = fill_at(&shapes, vp().to_screen(Vec2::new(34.0, 100.0))).expect("a cell over the magma");
-        let water = fill_at(&shapes, vp().to_screen(Vec2::new(164.0, 100.0))).expect("a cell over the water");
-        assert!(magma.r() > 150 && magma.b() < 50, "magma {magma:?}");
-        assert!(water.b() > 150 && water.r() < 50, "water {water:?}");
-        assert!(
-            fill_at(&shapes, vp().to_screen(Vec2::new(100.0, 40.0))).is_none(),
-            "nothing over empty cave"
-        );
+        let cells = quads(&game, DebugView::Temperature);
+        let magma = fill_at(&cells, vp().to_screen(Vec2::new(34.0, 100.0))).expect("a cell over the magma");
+        let water = fill_at(&cells, vp().to_screen(Vec2::new(164.0, 100.0))).expect("a cell over the water");
+        assert!(magma[0] > 150 && magma[2] < 50, "magma {magma:?}");
+        assert!(water[2] > 150 && water[0] < 50, "water {water:?}");
+        assert!(fill_at(&cells, vp().to_screen(Vec2::new(100.0, 40.0))).is_none(), "nothing over empty cave");
+        // At two pixels per point the same view covers twice the pixels.
+        let wide = overlay(&game, DebugView::Temperature, &vp(), 2.0);
+        let narrow = overlay(&game, DebugView::Temperature, &vp(), 1.0);
+        assert_eq!(wide[0].pos, [narrow[0].pos[0] * 2.0, narrow[0].pos[1] * 2.0]);
     }
 
     #[test]
     fn the_grid_view_shades_every_occupied_cell_and_the_field_view_samples_the_map() {
         let game = game();
-        let grid = shapes(&game, DebugView::Grid, &vp());
-        // A fill and an outline per occupied cell.
-        assert!(grid.len() >= 2 * 10 && grid.len().is_multiple_of(2), "{} shapes", grid.len());
-        let field = shapes(&game, DebugView::Field, &vp());
-        let samples = field.iter().filter(|s| matches!(s, egui::Shape::Circle(_))).count();
-        assert_eq!(samples, (256 / 16) * (128 / 16));
+        // A quad per occupied cell, short of the next cell so the grid shows.
+        let cells = quads(&game, DebugView::Grid);
+        assert!(cells.len() >= 10, "{} cells", cells.len());
+        let size = game.particles().grid_cell() * vp().scale();
+        assert!(cells.iter().all(|(r, _)| (r.width() - (size - CELL_GAP)).abs() < 1e-3), "cells {size} wide");
+        // A 4-point dot per sample (the ticks toward the nearest wall are 1 point wide).
+        let field = quads(&game, DebugView::Field);
+        let dots: Vec<_> = field.into_iter().filter(|(r, _)| r.width() == 4.0 && r.height() == 4.0).collect();
+        assert_eq!(dots.len(), (256 / 16) * (128 / 16));
         let fill_at = |p: Vec2| {
             let at = vp().to_screen(p);
-            field.iter().find_map(|s| match s {
-                egui::Shape::Circle(c) if c.center == at => Some(c.fill),
-                _ => None,
-            })
+            dots.iter().find(|(r, _)| r.center() == at).map(|(_, c)| *c)
         };
         assert_eq!(fill_at(Vec2::new(8.0, 8.0)), Some(INSIDE_WALL), "in the rock around the cave");
         assert_eq!(fill_at(Vec2::new(120.0, 8.0)), Some(INSIDE_WALL));
         let open = fill_at(Vec2::new(120.0, 56.0)).expect("a sample in the cave");
-        assert!(open.b() == 255 && open.r() > 40, "open space is blue, paler away from walls: {open:?}");
+        assert!(open[2] == 255 && open[0] > 40, "open space is blue, paler away from walls: {open:?}");
     }
 
     #[test]
@@ -342,8 +377,13 @@ mod tests {
         let rings = world.material_ids().iter().filter(|m| **m == interactor).count();
         assert!(rings > 0, "the ship has interactors");
         assert_eq!(shapes(&game, DebugView::Contacts, &vp()).len(), rings);
-        assert!(shapes(&game, DebugView::Off, &vp()).is_empty());
-        assert!(shapes(&game, DebugView::StageTimes, &vp()).is_empty());
+        assert!(overlay(&game, DebugView::Contacts, &vp(), 1.0).is_empty());
+        for view in [DebugView::Off, DebugView::StageTimes] {
+            assert!(shapes(&game, view, &vp()).is_empty() && overlay(&game, view, &vp(), 1.0).is_empty());
+        }
+        for view in [DebugView::Grid, DebugView::Velocity, DebugView::Bias, DebugView::Sleepers] {
+            assert!(shapes(&game, view, &vp()).is_empty(), "{view:?} is all overlay");
+        }
         assert_eq!(stage_lines(&game).len(), 1 + Stage::ALL.len());
     }
 }

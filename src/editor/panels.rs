@@ -17,6 +17,7 @@ pub fn editor_ui(ui: &mut egui::Ui, session: &mut Session, vp: &Viewport) {
         egui::ScrollArea::vertical().show(ui, |ui| tools(ui, session, vp));
     });
     egui::CentralPanel::no_frame().show(ui, |ui| canvas(ui, session, vp));
+    readout(ui.ctx(), session);
     if session.quit == Quit::Confirming {
         confirm_quit(ui.ctx(), session);
     }
@@ -95,11 +96,29 @@ fn flow(ui: &mut egui::Ui, session: &mut Session) {
         }
     });
     session.speed = speed;
-    let tick = session.game().map_or(0, |g| g.tick());
-    if let Some((layout, now)) = session.hashes() {
-        ui.label(format!("tick {tick}   state {now:016x}"));
-        ui.label(format!("layout {layout:016x}"));
-    }
+}
+
+/// The flow's tick and hashes (and the stage times, in that debug view) over the level's bottom
+/// left corner, outside the tool panel, so the panel stays the same picture while the flow runs.
+fn readout(ctx: &egui::Context, session: &mut Session) {
+    let Some((tick, layout, now)) = session.shown_state() else { return };
+    let stages = match (session.view, session.game()) {
+        (DebugView::StageTimes, Some(game)) => stage_lines(game),
+        _ => Vec::new(),
+    };
+    egui::Area::new(egui::Id::unique("flow readout"))
+        .anchor(egui::Align2::LEFT_BOTTOM, egui::vec2(8.0, -8.0))
+        .interactable(false)
+        .show(ctx, |ui| {
+            let back = egui::Color32::from_black_alpha(170);
+            egui::Frame::new().fill(back).inner_margin(6.0).corner_radius(4.0).show(ui, |ui| {
+                ui.label(format!("tick {tick}   state {now:016x}"));
+                ui.label(format!("layout {layout:016x}"));
+                for line in &stages {
+                    ui.monospace(line);
+                }
+            });
+        });
 }
 
 fn debug_view(ui: &mut egui::Ui, session: &mut Session) {
@@ -110,13 +129,6 @@ fn debug_view(ui: &mut egui::Ui, session: &mut Session) {
             ui.selectable_value(&mut session.view, v, v.label());
         }
     });
-    if session.view == DebugView::StageTimes
-        && let Some(game) = session.game()
-    {
-        for line in stage_lines(game) {
-            ui.monospace(line);
-        }
-    }
 }
 
 fn place(ui: &mut egui::Ui, session: &mut Session, vp: &Viewport) {

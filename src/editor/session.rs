@@ -25,6 +25,8 @@ pub const SPEEDS: [f32; 6] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0];
 /// Ticks one frame may run (8× real time at 60 frames a second); after a stall the flow
 /// slows down instead of catching up.
 const MAX_TICKS_PER_FRAME: f32 = 8.0;
+/// Ticks between the panel's state readouts while the flow runs (four a second at ×1).
+pub const SHOWN_EVERY: u64 = 15;
 
 /// How far into the open `open_point` moves a point it takes out of rock, px.
 const CLEARANCE: f32 = 12.0;
@@ -80,6 +82,8 @@ pub struct Session {
     pub drag: Option<(Target, glam::Vec2, glam::Vec2)>,
     /// Counts the flows built: the window re-sends the walls when it changes.
     generation: u64,
+    /// The tick, layout hash and state hash the panel last showed.
+    shown: Option<(u64, u64, u64)>,
     /// What can be placed (`place::kinds`).
     pub kinds: Vec<String>,
 }
@@ -120,6 +124,7 @@ impl Session {
             zoom: None,
             drag: None,
             generation: 0,
+            shown: None,
             kinds: super::place::kinds(&crate::level::Templates::standard().names()),
         };
         session.rebuild();
@@ -151,6 +156,19 @@ impl Session {
     pub fn hashes(&mut self) -> Option<(u64, u64)> {
         let flow = self.flow.as_mut()?;
         Some((flow.layout_hash, flow.game.state_hash()))
+    }
+
+    /// The tick, layout hash and state hash for the panel: exact while paused, and while running
+    /// refreshed every `SHOWN_EVERY` ticks (hashing every frame costs the flow time, and a panel
+    /// that changes every frame is drawn again every frame).
+    pub fn shown_state(&mut self) -> Option<(u64, u64, u64)> {
+        let tick = self.game()?.tick();
+        let fresh = self.shown.is_some_and(|(t, _, _)| self.running && t <= tick && tick < t + SHOWN_EVERY);
+        if !fresh {
+            let (layout, now) = self.hashes()?;
+            self.shown = Some((tick, layout, now));
+        }
+        self.shown
     }
 
     /// Runs an editor command; the flow is rebuilt from the new layout.

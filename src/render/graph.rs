@@ -128,6 +128,10 @@ pub struct GraphStats {
     pub wall_uploads: u64,
     /// Typed sectors in last frame's particle vertex array.
     pub sectors: usize,
+    /// Times the draft look drew its walls (not copied from the last frame's picture).
+    pub draft_wall_draws: u64,
+    /// Times egui's retained region was drawn (not copied from the last frame's picture).
+    pub retained_draws: u64,
 }
 
 /// One node of the graph.

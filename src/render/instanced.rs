@@ -71,16 +71,46 @@ pub struct InstancedDesc<'a> {
     pub targets: &'a [Option<wgpu::ColorTargetState>],
 }
 
-/// A compiled instanced-quad pipeline.
+/// What one element of the buffer is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Geometry {
+    /// An instance, expanded into a 4-vertex triangle strip.
+    Quads,
+    /// A vertex of a triangle list (a software adapter draws many small triangles from one
+    /// list about twice as fast as from instances).
+    Triangles,
+}
+
+/// A compiled instanced-quad (or triangle-list) pipeline.
 pub struct InstancedPipeline {
     label: &'static str,
     pipeline: wgpu::RenderPipeline,
+    geometry: Geometry,
 }
 
 impl InstancedPipeline {
     /// Builds the pipeline described by `desc`.
     pub fn new(device: &wgpu::Device, shared: &Shared, desc: &InstancedDesc<'_>) -> InstancedPipeline {
+        InstancedPipeline::build(device, shared, desc, Geometry::Quads)
+    }
+
+    /// Like [`InstancedPipeline::new`], but each element of the buffer is a vertex of a
+    /// triangle list, and `draw`'s range counts vertices.
+    pub fn triangles(device: &wgpu::Device, shared: &Shared, desc: &InstancedDesc<'_>) -> InstancedPipeline {
+        InstancedPipeline::build(device, shared, desc, Geometry::Triangles)
+    }
+
+    fn build(
+        device: &wgpu::Device,
+        shared: &Shared,
+        desc: &InstancedDesc<'_>,
+        geometry: Geometry,
+    ) -> InstancedPipeline {
         let label = desc.label;
+        let (step_mode, topology) = match geometry {
+            Geometry::Quads => (wgpu::VertexStepMode::Instance, wgpu::PrimitiveTopology::TriangleStrip),
+            Geometry::Triangles => (wgpu::VertexStepMode::Vertex, wgpu::PrimitiveTopology::TriangleList),
+        };
         let module = shader_module(device, label, desc.wgsl);
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some(label),
@@ -96,14 +126,11 @@ impl InstancedPipeline {
                 compilation_options: Default::default(),
                 buffers: &[Some(wgpu::VertexBufferLayout {
                     array_stride: desc.stride,
-                    step_mode: wgpu::VertexStepMode::Instance,
+                    step_mode,
                     attributes: desc.attributes,
                 })],
             },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleStrip,
-                ..Default::default()
-            },
+            primitive: wgpu::PrimitiveState { topology, ..Default::default() },
             depth_stencil: None,
             multisample: wgpu::MultisampleState::default(),
             fragment: Some(wgpu::FragmentState {
@@ -115,10 +142,10 @@ impl InstancedPipeline {
             multiview_mask: None,
             cache: None,
         });
-        InstancedPipeline { label, pipeline }
+        InstancedPipeline { label, pipeline, geometry }
     }
 
-    /// Draws instances `range` of `instances` onto `targets`.
+    /// Draws instances (or vertices) `range` of `instances` onto `targets`.
     pub fn draw(
         &self,
         ctx: &mut PassContext<'_, '_>,
@@ -137,6 +164,9 @@ impl InstancedPipeline {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &ctx.shared.frame_group, &[]);
         pass.set_vertex_buffer(0, buffer.slice(..));
-        pass.draw(0..4, range);
+        match self.geometry {
+            Geometry::Quads => pass.draw(0..4, range),
+            Geometry::Triangles => pass.draw(range, 0..1),
+        }
     }
 }

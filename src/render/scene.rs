@@ -186,6 +186,17 @@ pub struct EguiLayer<'a> {
     pub primitives: &'a [egui::ClippedPrimitive],
     pub textures_delta: &'a egui::TexturesDelta,
     pub pixels_per_point: f32,
+    /// An opaque part of the layer, in points (the editor's tool panel): the primitives clipped
+    /// inside it are drawn once and copied while they stay the same.
+    pub retained: Option<egui::Rect>,
+}
+
+/// A corner of an overlay triangle: target pixels, and an sRGB colour with straight alpha.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct OverlayVertex {
+    pub pos: [f32; 2],
+    pub color: [u8; 4],
 }
 
 /// Everything one frame draws. The target passed with it must have the renderer's size
@@ -207,6 +218,8 @@ pub struct FrameScene<'a> {
     /// deterministically (never the wall clock, so goldens are reproducible).
     pub time: f32,
     pub egui: Option<EguiLayer<'a>>,
+    /// Triangles drawn over the level, sprites and HUD, under egui: the editor's debug views.
+    pub overlay: &'a [OverlayVertex],
     /// The draft look: flat walls and one square of its material's colour per particle, drawn
     /// straight into the target with none of the fluid passes (the editor's quick view).
     pub draft: bool,
@@ -227,6 +240,7 @@ impl<'a> FrameScene<'a> {
             alpha: 1.0,
             time: 0.0,
             egui: None,
+            overlay: &[],
             draft: false,
         }
     }

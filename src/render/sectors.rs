@@ -55,6 +55,11 @@ pub struct SectorArray {
 /// Unknown materials draw in a colour nobody would pick on purpose.
 const MISSING: MaterialLook = MaterialLook { rgba: [1.0, 0.0, 1.0, 1.0], refraction: 0.0 };
 
+/// A material's colour as the vertex stages read it: sRGB 8-bit, alpha = opacity.
+pub fn rgba8(palette: &[MaterialLook], material: u8) -> [u8; 4] {
+    palette.get(usize::from(material)).unwrap_or(&MISSING).rgba.map(unorm8)
+}
+
 fn unorm8(x: f32) -> u8 {
     // NaN maps to 0 (`as` saturates), so bad input cannot produce garbage bytes.
     (x.clamp(0.0, 1.0) * 255.0 + 0.5) as u8

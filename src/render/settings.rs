@@ -74,6 +74,7 @@ pub struct Needs {
     pub sprites: bool,
     pub hud: bool,
     pub egui: bool,
+    pub overlay: bool,
     /// The scene asks for the draft look ([`FrameScene::draft`]): the fluid passes stand aside.
     pub draft: bool,
 }
@@ -104,6 +105,7 @@ impl Needs {
             sprites: !scene.sprites.is_empty(),
             hud: scene.hud.visible,
             egui: scene.egui.is_some_and(|e| !e.primitives.is_empty() || !e.textures_delta.is_empty()),
+            overlay: !scene.overlay.is_empty(),
             draft,
         }
     }

@@ -195,6 +195,7 @@ impl SyntheticScene {
             alpha: self.alpha,
             time: self.time,
             egui: None,
+            overlay: &[],
             draft: false,
         }
     }

@@ -2,7 +2,7 @@
 //!
 //! Source: GDC 2010 PixelJunk Shooter talk, Episode 2 (walls, particle splat per phase, blur,
 //! image lag, flow pattern, foam, refraction, composite), plus present, the editor's draft look
-//! in their place, sprites, HUD and egui.
+//! in their place, sprites, HUD, the editor's overlay and egui.
 //! Adding or removing a pass is one line in [`standard_passes`]; each pass declares what it
 //! reads and writes and [`validate`] checks every read has a writer before it (or is an input
 //! from the app / last frame).
@@ -16,6 +16,7 @@ pub mod foam;
 pub mod font;
 pub mod hud;
 pub mod image_lag;
+pub mod overlay;
 pub mod present;
 pub mod refraction;
 pub mod splat;
@@ -48,6 +49,7 @@ pub mod names {
     pub const SPRITES: &str = "scene.sprites";
     pub const HUD_VALUES: &str = "scene.hud";
     pub const EGUI_PRIMITIVES: &str = "scene.egui";
+    pub const OVERLAY: &str = "scene.overlay";
 
     /// Inputs that exist before the first pass: scene data, and textures that carry last
     /// frame's contents (feedback).
@@ -58,6 +60,7 @@ pub mod names {
         SPRITES,
         HUD_VALUES,
         EGUI_PRIMITIVES,
+        OVERLAY,
         LAG_HISTORY,
         REFRACTION_FIELD,
     ];
@@ -80,6 +83,7 @@ pub fn standard_passes(device: &wgpu::Device, shared: &Shared) -> Vec<Box<dyn Pa
         Box::new(draft::Draft::new(device, shared)),
         Box::new(sprites::Sprites::new(device, shared)),
         Box::new(hud::HudPass::new(device, shared)),
+        Box::new(overlay::Overlay::new(device, shared)),
         Box::new(egui_layer::EguiPass::new(device, shared)),
     ]
 }

@@ -26,6 +26,8 @@ pub struct Walls {
 #[derive(Default)]
 pub struct WallMask {
     mask: Option<(wgpu::Texture, wgpu::TextureView)>,
+    /// Uploads so far: a picture drawn from the mask is stale when this moved on.
+    pub uploads: u64,
 }
 
 impl Walls {
@@ -56,6 +58,7 @@ impl WallMask {
     pub fn refresh(&mut self, ctx: &mut PassContext<'_, '_>) {
         if self.upload(&ctx.gpu.device, &ctx.gpu.queue, &ctx.scene.walls) {
             ctx.stats.wall_uploads += 1;
+            self.uploads += 1;
         }
     }
 

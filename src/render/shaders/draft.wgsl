@@ -30,16 +30,12 @@ struct DraftOut {
     @location(0) color: vec4<f32>,
 };
 
-// A square as wide as the particle spacing (half the splat radius each side), so a pool reads
-// as one body.
+// A corner of a particle's square, placed on the CPU (one triangle list: a software adapter
+// draws that about twice as fast as instanced quads).
 @vertex
-fn vs_particle(@builtin(vertex_index) corner: u32, @location(0) prev: vec2<f32>,
-               @location(1) pos: vec2<f32>, @location(2) color: vec4<f32>,
-               @location(3) extra: vec4<f32>) -> DraftOut {
-    let c = vec2<f32>(f32(corner & 1u), f32(corner >> 1u)) * 2.0 - 1.0;
-    let centre = mix(prev, pos, frame.alpha);
+fn vs_corner(@location(0) pos: vec2<f32>, @location(1) color: vec4<f32>) -> DraftOut {
     var o: DraftOut;
-    o.pos = vec4<f32>(world_to_ndc(centre + c * frame.splat_radius * 0.5), 0.0, 1.0);
+    o.pos = vec4<f32>(world_to_ndc(pos), 0.0, 1.0);
     o.color = color;
     return o;
 }
