@@ -168,10 +168,16 @@ impl Quads {
 
     /// A segment `width` points wide from `a` to `b`.
     fn line(&mut self, a: egui::Pos2, b: egui::Pos2, width: f32, colour: [u8; 4]) {
+        self.wedge(a, b, [width, width], colour);
+    }
+
+    /// A segment from `a` to `b`, `widths[0]` points wide at `a` narrowing to `widths[1]`.
+    fn wedge(&mut self, a: egui::Pos2, b: egui::Pos2, widths: [f32; 2], colour: [u8; 4]) {
         let along = b - a;
-        let side = egui::vec2(-along.y, along.x).normalized() * (width * 0.5);
+        let side = egui::vec2(-along.y, along.x).normalized() * 0.5;
         if side.x.is_finite() && side.y.is_finite() {
-            self.quad([a - side, a + side, b + side, b - side], colour);
+            let (s0, s1) = (side * widths[0], side * widths[1]);
+            self.quad([a - s0, a + s0, b + s1, b - s1], colour);
         }
     }
 }
@@ -204,8 +210,9 @@ fn grid(world: &ParticleWorld, vp: &Viewport, quads: &mut Quads) {
 
 const INSIDE_WALL: [u8; 4] = [220, 60, 60, 255];
 
-/// Samples of the distance field: a dot shaded by distance (red inside walls, paler blue the
-/// farther from one) and a tick toward the nearest pixel of the other kind.
+/// Samples of the distance field, shaded by distance (red inside walls, paler blue the farther
+/// from one): a wedge from the sample toward the nearest pixel of the other kind, or a dot
+/// where that is the sample itself.
 fn field(world: &ParticleWorld, vp: &Viewport, quads: &mut Quads) {
     let field = world.field();
     let (w, h) = (field.width(), field.height());
@@ -220,11 +227,13 @@ fn field(world: &ParticleWorld, vp: &Viewport, quads: &mut Quads) {
                 let t = (-d / 64.0).min(1.0);
                 [(40.0 + 200.0 * t) as u8, (40.0 + 200.0 * t) as u8, 255, 255]
             };
-            quads.rect(egui::Rect::from_center_size(vp.to_screen(at), egui::vec2(4.0, 4.0)), colour);
-            if let Some((nx, ny)) = field.nearest_at(x, y) {
-                let to = Vec2::new(nx as f32, ny as f32) - at;
+            let to =
+                field.nearest_at(x, y).map_or(Vec2::ZERO, |(nx, ny)| Vec2::new(nx as f32, ny as f32) - at);
+            if to.length() >= 1.0 {
                 let tip = at + to.clamp_length_max(FIELD_STEP * 0.45);
-                quads.line(vp.to_screen(at), vp.to_screen(tip), 1.0, colour);
+                quads.wedge(vp.to_screen(at), vp.to_screen(tip), [4.0, 1.0], colour);
+            } else {
+                quads.rect(egui::Rect::from_center_size(vp.to_screen(at), egui::vec2(4.0, 4.0)), colour);
             }
         }
     }
@@ -355,14 +364,10 @@ mod tests {
         assert!(cells.len() >= 10, "{} cells", cells.len());
         let size = game.particles().grid_cell() * vp().scale();
         assert!(cells.iter().all(|(r, _)| (r.width() - (size - CELL_GAP)).abs() < 1e-3), "cells {size} wide");
-        // A 4-point dot per sample (the ticks toward the nearest wall are 1 point wide).
+        // One quad per sample: a wedge from it toward the nearest wall (or open) pixel.
         let field = quads(&game, DebugView::Field);
-        let dots: Vec<_> = field.into_iter().filter(|(r, _)| r.width() == 4.0 && r.height() == 4.0).collect();
-        assert_eq!(dots.len(), (256 / 16) * (128 / 16));
-        let fill_at = |p: Vec2| {
-            let at = vp().to_screen(p);
-            dots.iter().find(|(r, _)| r.center() == at).map(|(_, c)| *c)
-        };
+        assert_eq!(field.len(), (256 / 16) * (128 / 16));
+        let fill_at = |p: Vec2| fill_at(&field, vp().to_screen(p));
         assert_eq!(fill_at(Vec2::new(8.0, 8.0)), Some(INSIDE_WALL), "in the rock around the cave");
         assert_eq!(fill_at(Vec2::new(120.0, 8.0)), Some(INSIDE_WALL));
         let open = fill_at(Vec2::new(120.0, 56.0)).expect("a sample in the cave");

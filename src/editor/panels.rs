@@ -101,7 +101,8 @@ fn flow(ui: &mut egui::Ui, session: &mut Session) {
 /// The flow's tick and hashes (and the stage times, in that debug view) over the level's bottom
 /// left corner, outside the tool panel, so the panel stays the same picture while the flow runs.
 fn readout(ctx: &egui::Context, session: &mut Session) {
-    let Some((tick, layout, now)) = session.shown_state() else { return };
+    let Some((tick, layout, now)) = session.readout() else { return };
+    let state = now.map_or("running".to_string(), |h| format!("state {h:016x}"));
     let stages = match (session.view, session.game()) {
         (DebugView::StageTimes, Some(game)) => stage_lines(game),
         _ => Vec::new(),
@@ -112,7 +113,7 @@ fn readout(ctx: &egui::Context, session: &mut Session) {
         .show(ctx, |ui| {
             let back = egui::Color32::from_black_alpha(170);
             egui::Frame::new().fill(back).inner_margin(6.0).corner_radius(4.0).show(ui, |ui| {
-                ui.label(format!("tick {tick}   state {now:016x}"));
+                ui.label(format!("tick {tick}   {state}"));
                 ui.label(format!("layout {layout:016x}"));
                 for line in &stages {
                     ui.monospace(line);

@@ -25,8 +25,6 @@ pub const SPEEDS: [f32; 6] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0];
 /// Ticks one frame may run (8× real time at 60 frames a second); after a stall the flow
 /// slows down instead of catching up.
 const MAX_TICKS_PER_FRAME: f32 = 8.0;
-/// Ticks between the panel's state readouts while the flow runs (four a second at ×1).
-pub const SHOWN_EVERY: u64 = 15;
 
 /// How far into the open `open_point` moves a point it takes out of rock, px.
 const CLEARANCE: f32 = 12.0;
@@ -82,8 +80,6 @@ pub struct Session {
     pub drag: Option<(Target, glam::Vec2, glam::Vec2)>,
     /// Counts the flows built: the window re-sends the walls when it changes.
     generation: u64,
-    /// The tick, layout hash and state hash the panel last showed.
-    shown: Option<(u64, u64, u64)>,
     /// What can be placed (`place::kinds`).
     pub kinds: Vec<String>,
 }
@@ -124,7 +120,6 @@ impl Session {
             zoom: None,
             drag: None,
             generation: 0,
-            shown: None,
             kinds: super::place::kinds(&crate::level::Templates::standard().names()),
         };
         session.rebuild();
@@ -158,17 +153,17 @@ impl Session {
         Some((flow.layout_hash, flow.game.state_hash()))
     }
 
-    /// The tick, layout hash and state hash for the panel: exact while paused, and while running
-    /// refreshed every `SHOWN_EVERY` ticks (hashing every frame costs the flow time, and a panel
-    /// that changes every frame is drawn again every frame).
-    pub fn shown_state(&mut self) -> Option<(u64, u64, u64)> {
+    /// The flow's tick, the layout's hash and, while paused, the state's (hashing the whole
+    /// state every frame of a running flow would cost it a frame in fifteen).
+    pub fn readout(&mut self) -> Option<(u64, u64, Option<u64>)> {
         let tick = self.game()?.tick();
-        let fresh = self.shown.is_some_and(|(t, _, _)| self.running && t <= tick && tick < t + SHOWN_EVERY);
-        if !fresh {
+        let (layout, now) = if self.running {
+            (self.flow.as_ref()?.layout_hash, None)
+        } else {
             let (layout, now) = self.hashes()?;
-            self.shown = Some((tick, layout, now));
-        }
-        self.shown
+            (layout, Some(now))
+        };
+        Some((tick, layout, now))
     }
 
     /// Runs an editor command; the flow is rebuilt from the new layout.
