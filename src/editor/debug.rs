@@ -59,8 +59,9 @@ impl DebugView {
 const CELL: f32 = 8.0;
 /// Points between neighbouring cells' squares.
 const CELL_GAP: f32 = 1.5;
-/// Map px between the distance field's samples.
-const FIELD_STEP: f32 = 16.0;
+/// Screen points between the distance field's samples (so a zoomed-out view is not
+/// crowded), at least 4 map px.
+const FIELD_STEP_POINTS: f32 = 16.0;
 /// Temperatures, °C, drawn blue to red.
 const COLD: f32 = -20.0;
 const HOT: f32 = 1200.0;
@@ -216,7 +217,7 @@ const INSIDE_WALL: [u8; 4] = [220, 60, 60, 255];
 fn field(world: &ParticleWorld, vp: &Viewport, quads: &mut Quads) {
     let field = world.field();
     let (w, h) = (field.width(), field.height());
-    let step = FIELD_STEP as u32;
+    let step = (FIELD_STEP_POINTS / vp.scale()).round().max(4.0) as u32;
     for y in (step / 2..h).step_by(step as usize) {
         for x in (step / 2..w).step_by(step as usize) {
             let d = field.distance_at(x, y);
@@ -230,7 +231,7 @@ fn field(world: &ParticleWorld, vp: &Viewport, quads: &mut Quads) {
             let to =
                 field.nearest_at(x, y).map_or(Vec2::ZERO, |(nx, ny)| Vec2::new(nx as f32, ny as f32) - at);
             if to.length() >= 1.0 {
-                let tip = at + to.clamp_length_max(FIELD_STEP * 0.45);
+                let tip = at + to.clamp_length_max(step as f32 * 0.45);
                 quads.wedge(vp.to_screen(at), vp.to_screen(tip), [4.0, 1.0], colour);
             } else {
                 quads.rect(egui::Rect::from_center_size(vp.to_screen(at), egui::vec2(4.0, 4.0)), colour);
@@ -366,11 +367,12 @@ mod tests {
         assert!(cells.iter().all(|(r, _)| (r.width() - (size - CELL_GAP)).abs() < 1e-3), "cells {size} wide");
         // One quad per sample: a wedge from it toward the nearest wall (or open) pixel.
         let field = quads(&game, DebugView::Field);
-        assert_eq!(field.len(), (256 / 16) * (128 / 16));
+        // At 2 points per map px the samples are 8 map px apart.
+        assert_eq!(field.len(), (256 / 8) * (128 / 8));
         let fill_at = |p: Vec2| fill_at(&field, vp().to_screen(p));
-        assert_eq!(fill_at(Vec2::new(8.0, 8.0)), Some(INSIDE_WALL), "in the rock around the cave");
-        assert_eq!(fill_at(Vec2::new(120.0, 8.0)), Some(INSIDE_WALL));
-        let open = fill_at(Vec2::new(120.0, 56.0)).expect("a sample in the cave");
+        assert_eq!(fill_at(Vec2::new(4.0, 4.0)), Some(INSIDE_WALL), "in the rock around the cave");
+        assert_eq!(fill_at(Vec2::new(116.0, 4.0)), Some(INSIDE_WALL));
+        let open = fill_at(Vec2::new(116.0, 60.0)).expect("a sample in the cave");
         assert!(open[2] == 255 && open[0] > 40, "open space is blue, paler away from walls: {open:?}");
     }
 
