@@ -26,13 +26,6 @@ pub struct SplatInstance {
     pub extra: [u8; 4],
 }
 
-impl SplatInstance {
-    /// The vertex layout of its fields, in order (locations 0 to 3).
-    pub const ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_array![
-        0 => Float32x2, 1 => Float32x2, 2 => Unorm8x4, 3 => Unorm8x4
-    ];
-}
-
 /// A contiguous run of instances of one phase.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Sector {
@@ -55,9 +48,14 @@ pub struct SectorArray {
 /// Unknown materials draw in a colour nobody would pick on purpose.
 const MISSING: MaterialLook = MaterialLook { rgba: [1.0, 0.0, 1.0, 1.0], refraction: 0.0 };
 
+/// A material's look, or [`MISSING`]'s for one the palette does not have.
+fn look(palette: &[MaterialLook], material: u8) -> &MaterialLook {
+    palette.get(usize::from(material)).unwrap_or(&MISSING)
+}
+
 /// A material's colour as the vertex stages read it: sRGB 8-bit, alpha = opacity.
 pub fn rgba8(palette: &[MaterialLook], material: u8) -> [u8; 4] {
-    palette.get(usize::from(material)).unwrap_or(&MISSING).rgba.map(unorm8)
+    look(palette, material).rgba.map(unorm8)
 }
 
 fn unorm8(x: f32) -> u8 {
@@ -97,7 +95,7 @@ impl SectorArray {
         let mut cursor = starts;
         for i in 0..n {
             let k = particles.phase[i].index();
-            let look = palette.get(usize::from(particles.material[i])).unwrap_or(&MISSING);
+            let look = look(palette, particles.material[i]);
             let uv = particles.flow_uv[i];
             self.instances[cursor[k]] = SplatInstance {
                 prev: particles.prev_pos[i],

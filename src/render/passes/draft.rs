@@ -66,6 +66,17 @@ impl Draft {
             buffer: GrowBuffer::new("draft particles"),
         }
     }
+
+    /// What the walls' picture shows: the walls as last uploaded, seen by this camera.
+    fn walls_key(&self, ctx: &PassContext<'_, '_>) -> u64 {
+        let c = &ctx.scene.camera;
+        let bits = [c.min[0], c.min[1], c.max[0], c.max[1]].map(f32::to_bits);
+        let mut h = xxhash_rust::xxh3::Xxh3::new();
+        h.update(bytemuck::cast_slice(&bits));
+        h.update(bytemuck::cast_slice(&ctx.scene.map_size));
+        h.update(&self.mask.uploads.to_le_bytes());
+        h.digest()
+    }
 }
 
 /// Two triangles per particle: a square `half` world px each side of where it is this frame
@@ -83,19 +94,6 @@ fn squares(out: &mut Vec<Corner>, scene: &FrameScene<'_>, half: f32) {
         let at = |dx: f32, dy: f32| Corner { pos: [x + dx * half, y + dy * half], color };
         let (a, b, c, d) = (at(-1.0, -1.0), at(1.0, -1.0), at(-1.0, 1.0), at(1.0, 1.0));
         out.extend([a, b, c, b, d, c]);
-    }
-}
-
-impl Draft {
-    /// What the walls' picture shows: the walls as last uploaded, seen by this camera.
-    fn walls_key(&self, ctx: &PassContext<'_, '_>) -> u64 {
-        let c = &ctx.scene.camera;
-        let bits = [c.min[0], c.min[1], c.max[0], c.max[1]].map(f32::to_bits);
-        let mut h = xxhash_rust::xxh3::Xxh3::new();
-        h.update(bytemuck::cast_slice(&bits));
-        h.update(bytemuck::cast_slice(&ctx.scene.map_size));
-        h.update(&self.mask.uploads.to_le_bytes());
-        h.digest()
     }
 }
 

@@ -62,8 +62,8 @@ impl EguiPass {
 
     /// The layer's primitives split into those inside its retained region, in pixels, and
     /// the rest; `None` when it has no region or the output cannot be copied into.
-    fn split<'p>(
-        layer: &EguiLayer<'p>,
+    fn split(
+        layer: &EguiLayer<'_>,
         ctx: &PassContext<'_, '_>,
     ) -> Option<([u32; 4], Vec<egui::ClippedPrimitive>, Vec<egui::ClippedPrimitive>)> {
         let region = layer.retained?;

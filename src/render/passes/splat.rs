@@ -32,6 +32,10 @@ const ADD: wgpu::BlendState = wgpu::BlendState {
     },
 };
 
+const ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_array![
+    0 => Float32x2, 1 => Float32x2, 2 => Unorm8x4, 3 => Unorm8x4
+];
+
 pub struct Splat {
     liquid: InstancedPipeline,
     solid: InstancedPipeline,
@@ -49,14 +53,7 @@ impl Splat {
             InstancedPipeline::new(
                 device,
                 shared,
-                &InstancedDesc {
-                    label,
-                    wgsl: WGSL,
-                    entries,
-                    stride,
-                    attributes: &SplatInstance::ATTRIBUTES,
-                    targets,
-                },
+                &InstancedDesc { label, wgsl: WGSL, entries, stride, attributes: &ATTRIBUTES, targets },
             )
         };
         Splat {
